@@ -1,0 +1,115 @@
+"""The thesis' statements about each case, checked against our simulation.
+
+Each :class:`~afti_fcs.core.cases.Claim` of a case gets a verdict. Numbers the
+thesis quotes for translation velocities, roll and pointing angles are often
+the integral of the commanded pulse, not a simulated response: both are shown.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from afti_fcs.core.analysis import closest_to_limit, pseudo_deflections_deg, surface_peaks
+from afti_fcs.core.cases import Case, Claim
+from afti_fcs.core.flight_conditions import FlightCondition
+from afti_fcs.core.indices import SURFACE_LIMIT_CLASS, Output, State
+from afti_fcs.core.maneuvers import G_FPS2, PulseConvention
+from afti_fcs.core.simulation import SimulationResult
+
+_DEG = 180.0 / np.pi
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """One claim with what we found and whether it agrees."""
+
+    case_id: str
+    figures: str
+    claim: Claim
+    found: str
+    verdict: str  # "agrees", "differs", "not checked"
+
+
+def _pulse_integrals(case: Case, element: Output, scale: float) -> dict[str, float]:
+    """Commanded pulse area of ``element`` x ``scale`` under both pulse readings."""
+    out = {}
+    for conv in PulseConvention:
+        cmd = replace(case.command, convention=conv)
+        if conv is PulseConvention.HALF_HEIGHT and (cmd.pulse_length_s or 0.0) < cmd.ramp_time_s:
+            continue
+        out[conv.value] = float(cmd.area()[element] * scale)
+    return out
+
+
+def _closeness(value: float, claimed: float, rel: float = 0.06) -> bool:
+    return abs(abs(value) - abs(claimed)) <= rel * abs(claimed)
+
+
+def check_claims(
+    case: Case,
+    result: SimulationResult,
+    fc: FlightCondition,
+    *,
+    healthy_twin: SimulationResult | None = None,
+) -> list[Verdict]:
+    """Verdicts for every claim of ``case``.
+
+    ``healthy_twin`` is the healthy run of the same maneuver, needed for the
+    "left tail deflects about twice the healthy elevator" statements.
+    """
+    verdicts = []
+    peaks = surface_peaks(result, fc)
+    U = fc.vt_fps
+    for claim in case.claims:
+        found, verdict = "", "not checked"
+        if claim.kind == "limited_by":
+            top = closest_to_limit(peaks)
+            top_kind = SURFACE_LIMIT_CLASS[top.surface]
+            wanted = {"left_tail": "elevator"}.get(claim.surface or "", claim.surface)
+            found = f"closest to its limit: {top.surface.label} at {100 * (top.position_fraction or 0):.0f}%"
+            if wanted in {"elevator", "flaperon", "rudder", "canard"}:
+                verdict = "agrees" if top_kind == wanted else "differs"
+            else:
+                angle = {"roll_angle": State.PHI, "sideslip": State.BETA, "angle_of_attack": State.ALPHA}
+                if wanted in angle:
+                    found += f"; peak |{wanted}| {np.max(np.abs(result.x[:, angle[wanted]])) * _DEG:.1f} deg"
+        elif claim.kind == "velocity" and claim.value is not None:
+            lateral = case.maneuver == "lateral_translation"
+            element = Output.A_YP if lateral else Output.A_NP
+            integrals = _pulse_integrals(case, element, G_FPS2)
+            # Upward normal velocity is -U alpha (body z points down); lateral is U beta.
+            sim = U * result.x[-1, State.BETA] if lateral else -U * result.x[-1, State.ALPHA]
+            parts = [f"{k}: {v:.1f}" for k, v in integrals.items()]
+            found = f"simulated {sim:.1f} ft/s; commanded integral " + ", ".join(parts) + " ft/s"
+            explained = [k for k, v in integrals.items() if _closeness(v, claim.value)]
+            sim_ok = _closeness(sim, claim.value, 0.1)
+            verdict = "agrees" if sim_ok or explained else "differs"
+            found += f"; matches: {', '.join(explained + (['simulation'] if sim_ok else [])) or 'none'}"
+        elif claim.kind == "roll_angle" and claim.value is not None:
+            integrals = _pulse_integrals(case, Output.P, _DEG)
+            sim = result.x[-1, State.PHI] * _DEG
+            found = f"simulated {sim:.0f} deg; commanded integral " + ", ".join(
+                f"{k}: {v:.0f}" for k, v in integrals.items()
+            )
+            verdict = "agrees" if _closeness(sim, claim.value, 0.1) else "differs"
+        elif claim.kind == "pointing_angle" and claim.value is not None:
+            yaw = case.maneuver == "yaw_pointing"
+            element = Output.R if yaw else Output.Q
+            integrals = _pulse_integrals(case, element, _DEG)
+            # Yaw pointing: beta_dot = -r (Eq. 4-14), the pointing angle is beta.
+            sim = (result.x[-1, State.BETA] if yaw else result.x[-1, State.THETA]) * _DEG
+            found = f"simulated {sim:.2f} deg; commanded integral " + ", ".join(
+                f"{k}: {abs(v):.2f}" for k, v in integrals.items()
+            )
+            explained = [k for k, v in integrals.items() if _closeness(v, claim.value)]
+            verdict = "agrees" if explained or _closeness(sim, claim.value, 0.1) else "differs"
+        elif claim.kind == "left_tail_twice" and healthy_twin is not None:
+            elevator = np.nanmax(np.abs(pseudo_deflections_deg(healthy_twin, case.kind.HEALTHY)["elevator"]))
+            left = np.nanmax(np.abs(pseudo_deflections_deg(result, case.kind)["left_elevator"]))
+            ratio = left / elevator if elevator > 0 else float("inf")
+            found = f"peak left tail {left:.2f} deg vs healthy elevator {elevator:.2f} deg: ratio {ratio:.2f}"
+            verdict = "agrees" if 1.6 <= ratio <= 2.4 else "differs"
+        verdicts.append(Verdict(case.case_id, case.figures, claim, found, verdict))
+    return verdicts

@@ -1,0 +1,1 @@
+"""Numerical core: numpy/scipy only, no ROS import (a test checks this)."""

@@ -1,0 +1,203 @@
+"""The simulated aircraft: eight aircraft states, one actuator chain per physical surface.
+
+Each of the seven effectors of :class:`Surface` has its own actuator:
+the external part of Eq. 2-39, 72/(s+72) (MULTI Option #4, Ch. III-3), then the
+in-plant lag 20/(s+20) whose state is the surface deflection; thrust has
+1000/(s+1000) (the "approximately unity" external model of Ch. III-3) then
+1/(s+1) (Ch. II-2). Optionally the surfaces use the fourth-order model of
+Eq. 2-38, split the same way: 144.8 w^2/((s+144.8)(s^2+2 zeta w s+w^2)) then
+20.2/(s+20.2). Position and no-load rate limits (Table 3-1) act on the last
+lag, per physical surface.
+
+State layout: ``[aircraft (8) | deflections (7) | pre-filter states]``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import Enum
+
+import numpy as np
+import scipy.signal
+
+from afti_fcs.core.flight_conditions import FlightCondition
+from afti_fcs.core.indices import (
+    N_AIRCRAFT_STATES,
+    N_SURFACES,
+    SURFACE_LIMIT_CLASS,
+    OutputVariant,
+    Surface,
+)
+from afti_fcs.core.models import AircraftDynamics, aircraft_dynamics
+
+_RAD = np.pi / 180.0
+
+
+class ActuatorOrder(str, Enum):
+    """Surface actuator model: Eq. 2-39 (second order) or Eq. 2-38 (fourth order)."""
+
+    SECOND = "second"
+    FOURTH = "fourth"
+
+
+@dataclass(frozen=True)
+class _Chain:
+    """One actuator: pre-filter (Ap, Bp, Cp) with output a, then d_dot = pole (a - d)."""
+
+    Ap: np.ndarray
+    Bp: np.ndarray
+    Cp: np.ndarray
+    pole: float
+
+
+def _chains(fc: FlightCondition, order: ActuatorOrder) -> list[_Chain]:
+    c = fc.common
+    chains = []
+    for surface in Surface:
+        if surface is Surface.THRUST or order is ActuatorOrder.SECOND:
+            ext = c.thrust_external_pole if surface is Surface.THRUST else c.actuator_external_pole
+            pole = c.thrust_plant_pole if surface is Surface.THRUST else c.actuator_plant_pole
+            chains.append(_Chain(np.array([[-ext]]), np.array([[ext]]), np.array([[1.0]]), pole))
+        else:
+            slow, fast = c.fourth_order_poles
+            w, zeta = c.fourth_order_omega_n, c.fourth_order_zeta
+            num = [fast * w * w]
+            den = np.polymul([1.0, fast], [1.0, 2.0 * zeta * w, w * w])
+            Ap, Bp, Cp, _ = scipy.signal.tf2ss(num, den)
+            chains.append(_Chain(Ap, Bp, Cp, slow))
+    return chains
+
+
+@dataclass(frozen=True)
+class SurfaceLimits:
+    """Per-surface position (rad) and rate (rad/s) limits; inf where none."""
+
+    position_rad: np.ndarray
+    rate_rad_s: np.ndarray
+
+    @classmethod
+    def from_table(cls, fc: FlightCondition) -> SurfaceLimits:
+        """Table 3-1 limits for every physical surface (thrust unlimited)."""
+        pos = np.full(N_SURFACES, np.inf)
+        rate = np.full(N_SURFACES, np.inf)
+        for surface, kind in SURFACE_LIMIT_CLASS.items():
+            if kind is not None:
+                pos[surface] = fc.common.limits[kind].position_deg * _RAD
+                rate[surface] = fc.common.limits[kind].rate_deg_s * _RAD
+        return cls(position_rad=pos, rate_rad_s=rate)
+
+
+class AircraftPlant:
+    """Continuous plant on physical surface commands, with optional limits.
+
+    Parameters
+    ----------
+    fc : FlightCondition
+        Aircraft data.
+    variant : OutputVariant
+        STANDARD, or ROLL (Y'_phi = 0, sixth output r - p alpha_T).
+    actuator_order : ActuatorOrder
+        Eq. 2-39 (default) or Eq. 2-38.
+    limits : SurfaceLimits, optional
+        Position and rate limits; None for the unlimited linear plant.
+    """
+
+    def __init__(
+        self,
+        fc: FlightCondition,
+        *,
+        variant: OutputVariant = OutputVariant.STANDARD,
+        actuator_order: ActuatorOrder = ActuatorOrder.SECOND,
+        limits: SurfaceLimits | None = None,
+    ) -> None:
+        self.fc = fc
+        self.variant = variant
+        self.actuator_order = actuator_order
+        self.limits = limits
+        self._chains = _chains(fc, actuator_order)
+        self.n_prefilter = [ch.Ap.shape[0] for ch in self._chains]
+        self.deflection_slice = slice(N_AIRCRAFT_STATES, N_AIRCRAFT_STATES + N_SURFACES)
+        self.n_states = N_AIRCRAFT_STATES + N_SURFACES + sum(self.n_prefilter)
+        self._actuator_A, self._actuator_B = self._actuator_matrices()
+        self.set_failed(frozenset())
+
+    def _actuator_matrices(self) -> tuple[np.ndarray, np.ndarray]:
+        """Linear actuator dynamics on [deflections | pre-filters], input: commands."""
+        n_act = self.n_states - N_AIRCRAFT_STATES
+        A = np.zeros((n_act, n_act))
+        B = np.zeros((n_act, N_SURFACES))
+        offset = N_SURFACES
+        for i, ch in enumerate(self._chains):
+            k = ch.Ap.shape[0]
+            pre = slice(offset, offset + k)
+            A[pre, pre] = ch.Ap
+            B[pre, i] = ch.Bp[:, 0]
+            A[i, pre] = ch.pole * ch.Cp[0]
+            A[i, i] = -ch.pole
+            offset += k
+        return A, B
+
+    @property
+    def failed(self) -> frozenset[Surface]:
+        """Surfaces currently floating free."""
+        return self.aircraft.failed
+
+    def set_failed(self, failed: frozenset[Surface]) -> None:
+        """Make ``failed`` float free from now on; the state carries over unchanged."""
+        self.aircraft: AircraftDynamics = aircraft_dynamics(self.fc, variant=self.variant, failed=failed)
+        n, n1 = self.n_states, N_AIRCRAFT_STATES
+        A = np.zeros((n, n))
+        A[:n1, :n1] = self.aircraft.A
+        A[:n1, self.deflection_slice] = self.aircraft.B
+        A[n1:, n1:] = self._actuator_A
+        B = np.zeros((n, N_SURFACES))
+        B[n1:, :] = self._actuator_B
+        self.A, self.B = A, B
+
+    def deflections(self, x: np.ndarray) -> np.ndarray:
+        """Physical deflections (rad; thrust dT) in state ``x``."""
+        return x[..., self.deflection_slice]
+
+    def dynamics(self, t: float, x: np.ndarray, command: np.ndarray) -> np.ndarray:
+        """State derivative for the physical surface ``command`` (rad; thrust dT).
+
+        Without limits this is A x + B command. With limits, each surface rate
+        is clipped to its no-load rate and held at zero while the surface sits
+        on a stop and is driven further into it.
+        """
+        xdot = self.A @ x + self.B @ command
+        if self.limits is not None:
+            rate = xdot[self.deflection_slice]
+            rate = np.clip(rate, -self.limits.rate_rad_s, self.limits.rate_rad_s)
+            d = self.deflections(x)
+            pos = self.limits.position_rad
+            stop = ((d >= pos) & (rate > 0.0)) | ((d <= -pos) & (rate < 0.0))
+            rate = np.where(stop, 0.0, rate)
+            xdot[self.deflection_slice] = rate
+            n1 = N_AIRCRAFT_STATES
+            xdot[:n1] = self.aircraft.A @ x[:n1] + self.aircraft.B @ d
+        return xdot
+
+    def surface_rates(self, x: np.ndarray, command: np.ndarray) -> np.ndarray:
+        """Surface rates (rad/s; dT/s for thrust) for state ``x`` under ``command``."""
+        return self.dynamics(0.0, x, command)[self.deflection_slice]
+
+    def measure(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Return (y, x1_dot): the outputs and the aircraft state rates sensed.
+
+        y = C x_ac + D delta in the thesis' units; x1_dot = A x_ac + B delta.
+        The controller forms w = y + M x1_dot from these (Eq. A-18).
+        """
+        n1 = N_AIRCRAFT_STATES
+        xa, d = x[:n1], self.deflections(x)
+        y = self.aircraft.C @ xa + self.aircraft.D @ d
+        x1dot = self.aircraft.A @ xa + self.aircraft.B @ d
+        return y, x1dot
+
+    def feedback_matrix(self, M: np.ndarray) -> np.ndarray:
+        """Return F with w = y + M x1_dot = F x on this plant's state (Eq. A-18)."""
+        n1 = N_AIRCRAFT_STATES
+        F = np.zeros((self.aircraft.C.shape[0], self.n_states))
+        F[:, :n1] = self.aircraft.C + M @ self.aircraft.A
+        F[:, self.deflection_slice] = self.aircraft.D + M @ self.aircraft.B
+        return F

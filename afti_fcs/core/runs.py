@@ -1,0 +1,104 @@
+"""Design and fly one thesis case: the Python API most callers want.
+
+>>> from afti_fcs.core.runs import design_case, simulate_case
+>>> from afti_fcs.core.cases import load_case
+>>> case = load_case("0.9M", "g_command", "healthy")
+>>> design = design_case(case)           # K0, K1, closed-loop stability
+>>> result = simulate_case(case)         # time histories at the 50 Hz samples
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+from afti_fcs.core.cases import Case, load_case
+from afti_fcs.core.flight_conditions import load_flight_condition
+from afti_fcs.core.indices import ModelKind, Surface
+from afti_fcs.core.maneuvers import Command
+from afti_fcs.core.models import MEASUREMENT_MATRIX, DesignPlant, design_plant
+from afti_fcs.core.plant import AircraftPlant
+from afti_fcs.core.porter import AsymptoticRoots, PorterGains, asymptotic_roots, design
+from afti_fcs.core.simulation import (
+    LoopStability,
+    SimulationOptions,
+    SimulationResult,
+    closed_loop_matrix,
+    loop_stability,
+    simulate,
+)
+
+
+@dataclass(frozen=True)
+class CaseDesign:
+    """A designed case: plant, gains, asymptotic roots and closed-loop stability."""
+
+    case: Case
+    plant: DesignPlant
+    gains: PorterGains
+    roots: AsymptoticRoots
+    stability: LoopStability
+
+
+def design_case(case: Case, *, failed_surface: Surface = Surface.RIGHT_TAIL) -> CaseDesign:
+    """Design K0, K1 for ``case`` with M of Eq. 3-3 and analyse the closed loop.
+
+    The closed loop is the complete sampled-data loop on the physical plant,
+    external 72/(s+72) actuator parts included.
+    """
+    fc = load_flight_condition(case.flight_condition)
+    plant = design_plant(fc, case.kind, variant=case.variant, failed_surface=failed_surface)
+    gains = design(plant.model, case.parameters, MEASUREMENT_MATRIX)
+    sim_plant = AircraftPlant(fc, variant=case.variant)
+    if case.kind is ModelKind.FAILED:
+        sim_plant.set_failed(frozenset({failed_surface}))
+    stability = loop_stability(closed_loop_matrix(sim_plant, gains, plant.mixing))
+    return CaseDesign(
+        case=case, plant=plant, gains=gains, roots=asymptotic_roots(plant.model, gains), stability=stability
+    )
+
+
+def default_duration_s(command: Command) -> float:
+    """Run length that shows a case settled: 4 s past the end of the command, at least 6 s."""
+    return max(6.0, command.end_time_s + 4.0)
+
+
+def simulate_case(
+    case: Case,
+    options: SimulationOptions | None = None,
+    *,
+    command: Command | None = None,
+) -> SimulationResult:
+    """Fly ``case`` with its own gains (and, for a mid-run failure, its failed twin's).
+
+    Parameters
+    ----------
+    case : Case
+        The case; its kind says whether the run starts healthy or failed.
+    options : SimulationOptions, optional
+        Defaults: :func:`default_duration_s`, no limits, exact discretisation.
+    command : Command, optional
+        Replaces the case's command (e.g. another pulse convention).
+    """
+    command = command if command is not None else case.command
+    if options is None:
+        options = SimulationOptions(duration_s=default_duration_s(command))
+    fc = load_flight_condition(case.flight_condition)
+    gains = design_case(case, failed_surface=options.failed_surface).gains
+    failed_gains = None
+    if case.kind is ModelKind.HEALTHY and options.failure_time_s is not None:
+        twin = load_case(case.flight_condition, case.maneuver, ModelKind.FAILED)
+        failed_gains = design_case(twin, failed_surface=options.failed_surface).gains
+    return simulate(
+        fc,
+        command.value,
+        gains,
+        kind=case.kind,
+        options=options,
+        variant=case.variant,
+        failed_gains=failed_gains,
+    )
+
+
+def with_duration(options: SimulationOptions, duration_s: float) -> SimulationOptions:
+    """Copy of ``options`` with another duration."""
+    return replace(options, duration_s=duration_s)

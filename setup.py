@@ -1,0 +1,32 @@
+"""Build script of the afti_fcs ROS 2 (ament_python) package."""
+
+from glob import glob
+
+from setuptools import find_packages, setup
+
+package_name = "afti_fcs"
+
+setup(
+    name=package_name,
+    version="0.1.0",
+    packages=find_packages(exclude=["test", "test.*"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
+        ("share/" + package_name, ["package.xml"]),
+        ("share/" + package_name + "/config/aircraft", glob("config/aircraft/*.yaml")),
+        ("share/" + package_name + "/config/cases", glob("config/cases/*.yaml")),
+        ("share/" + package_name + "/config/multi", glob("config/multi/*.yaml")),
+    ],
+    install_requires=["setuptools", "numpy", "scipy", "pyyaml", "matplotlib", "tqdm"],
+    zip_safe=True,
+    maintainer="afti_fcs developers",
+    maintainer_email="afti-fcs@example.com",
+    description="AFTI/F-16 digital flight-control loop with a failed control surface (Eslinger 1984)",
+    license="Apache-2.0",
+    tests_require=["pytest"],
+    entry_points={
+        "console_scripts": [
+            "afti-fcs = afti_fcs.cli:main",
+        ],
+    },
+)
