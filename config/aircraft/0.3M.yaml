@@ -77,7 +77,7 @@ primed_derivatives:         # Table C-15, body axis (radians, rad/s, ft/s)
   M_dc: -0.16371
   Y_phi: 0.095141
   Y_beta: -0.215833
-  Y_p: 0.145841          # CORRECTED: Table C-15 prints 0.141584, a digit transposition of 0.145841: Eq. B-15 with Table C-14 gives 0.145819, the MULTI files C-16/C-17 (what MULTI flew) use .145841/.14584, and their A_yp p-coefficient -.001706 needs it
+  Y_p: 0.145841          # CORRECTED: Table C-15 prints 0.141584, a digit transposition of 0.145841: Eq. B-15 with Table C-14 gives 0.145819, the MULTI files C-16/C-17 (what MULTI flew) use .145841/.14584; their A_yp p-coefficient (-.001706) also comes from a Y'_p near 0.1458, not 0.1416
   Y_r: -0.994562
   Y_dDF: 0.015633
   Y_dDT: 0.033025

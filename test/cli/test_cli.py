@@ -32,7 +32,6 @@ def test_simulate_csv(tmp_path, capsys):
     assert header[0] == "t_s" and "y_A_np" in header
     assert len(data) > 300
     assert all(len(r) == len(header) for r in data)
-    assert float(data[-1][header.index("y_A_np")]) == np.float64(float(data[-1][header.index("y_A_np")]))
     np.testing.assert_allclose(float(data[-1][header.index("y_A_np")]), 9.0, rtol=0.01)  # Table 5-1: 9 g
 
 

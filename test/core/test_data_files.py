@@ -122,7 +122,9 @@ def test_unknown_flight_condition():
 
 
 def test_unknown_maneuver():
-    with pytest.raises(UnknownNameError, match="unknown maneuver 'loop'.*g_command, pitch_pointing.*lateral_translation"):
+    with pytest.raises(
+        UnknownNameError, match="unknown maneuver 'loop'.*g_command, pitch_pointing.*lateral_translation"
+    ):
         load_case("0.9M", "loop", "healthy")
 
 

@@ -90,9 +90,7 @@ def test_printed_tables_satisfy_k1_alpha_bar_k0(case):
     for i in range(6):
         for j in range(6):
             ok = np.isclose(k1[i, j], ab * k0[i, j], rtol=1.5e-3, atol=1e-12)
-            misprint = any(
-                m[0] == case.table and m[2:] == (i + 1, j + 1) for m in MISPRINTS | LAST_DIGIT_MISPRINTS
-            )
+            misprint = any(m[0] == case.table and m[2:] == (i + 1, j + 1) for m in MISPRINTS | LAST_DIGIT_MISPRINTS)
             assert ok != misprint, f"Table {case.table} ({i + 1},{j + 1}): K0 {k0[i, j]}, K1 {k1[i, j]}, a={ab}"
 
 
@@ -125,7 +123,9 @@ def test_design_plants_are_irregular(fc_name, kind):
     # Ch. III-4: CB has rank deficiency four (only A_np and A_yp see the actuators directly).
     model = design_plant(load_flight_condition(fc_name), kind).model
     assert first_markov_rank(model) == 2
-    assert not design_case(next(c for c in all_cases() if c.flight_condition == fc_name and c.kind is kind)).gains.regular
+    assert not design_case(
+        next(c for c in all_cases() if c.flight_condition == fc_name and c.kind is kind)
+    ).gains.regular
 
 
 def test_zero_measurement_matrix_is_singular():

@@ -40,13 +40,13 @@ def _failed_b1(d: dict) -> np.ndarray:
     """Eq. 2-41 input columns (de_l, df_r, df_l, dr, dc, dT) from B-39..B-56."""
     return np.column_stack(
         [
-            # B-39..B-44: left elevator, half the symmetric tail, -0.125 (= -0.5 x 0.25) of the differential tail
+            # left elevator: half the symmetric tail, -0.125 (= -0.5 x 0.25) of the differential tail
             _column(0.5 * d["X_de"], 0.5 * d["Z_de"], 0.5 * d["M_de"],
                     -0.125 * d["Y_dDT"], -0.125 * d["L_dDT"], -0.125 * d["N_dDT"]),
-            # B-45..B-50: right flaperon, half the flap, +0.5 the differential flaperon
+            # right flaperon: half the flap, +0.5 the differential flaperon
             _column(0.5 * d["X_df"], 0.5 * d["Z_df"], 0.5 * d["M_df"],
                     0.5 * d["Y_dDF"], 0.5 * d["L_dDF"], 0.5 * d["N_dDF"]),
-            # B-51..B-56: left flaperon, mirror image
+            # left flaperon: mirror image
             _column(0.5 * d["X_df"], 0.5 * d["Z_df"], 0.5 * d["M_df"],
                     -0.5 * d["Y_dDF"], -0.5 * d["L_dDF"], -0.5 * d["N_dDF"]),
             _column(y=d["Y_dr"], ll=d["L_dr"], n=d["N_dr"]),
