@@ -21,6 +21,14 @@ _DEG = 180.0 / np.pi
 _STYLE = {ModelKind.HEALTHY: {"color": "tab:blue", "ls": "-"}, ModelKind.FAILED: {"color": "tab:red", "ls": "--"}}
 
 
+def _save(fig, title: str, path: Path) -> Path:
+    fig.suptitle(title, fontsize=11)
+    fig.tight_layout()
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
+    return path
+
+
 def _decorate(ax, title: str, unit: str) -> None:
     ax.set_title(title, fontsize=9)
     ax.set_ylabel(unit, fontsize=8)
@@ -55,11 +63,7 @@ def response_figure(
     axes.flat[0].legend(fontsize=8)
     for ax in axes[-1]:
         ax.set_xlabel("time (s)", fontsize=8)
-    fig.suptitle(title, fontsize=11)
-    fig.tight_layout()
-    fig.savefig(path, dpi=80)
-    plt.close(fig)
-    return path
+    return _save(fig, title, path)
 
 
 def surface_figure(
@@ -96,8 +100,4 @@ def surface_figure(
             ax.plot(run.t_s, run.deflection_deg[:, surface], label=labels[kind], **_STYLE[kind])
         _decorate(ax, name, unit)
         ax.set_xlabel("time (s)", fontsize=8)
-    fig.suptitle(title, fontsize=11)
-    fig.tight_layout()
-    fig.savefig(path, dpi=80)
-    plt.close(fig)
-    return path
+    return _save(fig, title, path)
