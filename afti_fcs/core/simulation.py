@@ -21,7 +21,7 @@ from afti_fcs.core.controller import IntegratorPolicy, PorterController
 from afti_fcs.core.errors import SimulationError
 from afti_fcs.core.flight_conditions import FlightCondition
 from afti_fcs.core.indices import N_AIRCRAFT_STATES, ModelKind, OutputVariant, Surface
-from afti_fcs.core.models import mixing_matrix
+from afti_fcs.core.models import control_names, mixing_matrix
 from afti_fcs.core.plant import ActuatorOrder, AircraftPlant, SurfaceLimits
 from afti_fcs.core.porter import PorterGains, zoh
 
@@ -315,15 +315,9 @@ def simulate(
         deflection=defl,
         rate=rates,
         active=active_log,
-        control_names={k.value: tuple(n for n in _names(k, options.failed_surface)) for k in ModelKind},
+        control_names={k.value: control_names(k, options.failed_surface) for k in ModelKind},
         variant=variant,
         failure_time_s=failure_time if kind is ModelKind.HEALTHY else 0.0,
         reconfiguration_time_s=reconfigured_at,
         **rec,
     )
-
-
-def _names(kind: ModelKind, failed_surface: Surface) -> tuple[str, ...]:
-    from afti_fcs.core.models import control_names
-
-    return control_names(kind, failed_surface)
