@@ -11,7 +11,13 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from afti_fcs.core.analysis import closest_to_limit, pseudo_deflections_deg, surface_peaks
+from afti_fcs.core.analysis import (
+    closest_to_limit,
+    lateral_velocity_fps,
+    normal_velocity_fps,
+    pseudo_deflections_deg,
+    surface_peaks,
+)
 from afti_fcs.core.cases import Case, Claim
 from afti_fcs.core.flight_conditions import FlightCondition
 from afti_fcs.core.indices import SURFACE_LIMIT_CLASS, Output, State
@@ -79,8 +85,8 @@ def check_claims(
             lateral = case.maneuver == "lateral_translation"
             element = Output.A_YP if lateral else Output.A_NP
             integrals = _pulse_integrals(case, element, G_FPS2)
-            # Upward normal velocity is -U alpha (body z points down); lateral is U beta.
-            sim = U * result.x[-1, State.BETA] if lateral else -U * result.x[-1, State.ALPHA]
+            velocity = lateral_velocity_fps if lateral else normal_velocity_fps
+            sim = float(velocity(result, U)[-1])
             parts = [f"{k}: {v:.1f}" for k, v in integrals.items()]
             found = f"simulated {sim:.1f} ft/s; commanded integral " + ", ".join(parts) + " ft/s"
             explained = [k for k, v in integrals.items() if _closeness(v, claim.value)]

@@ -17,10 +17,9 @@ from pathlib import Path
 import numpy as np
 
 from afti_fcs import __version__
-from afti_fcs.core.cases import check_maneuver, check_model, load_case
+from afti_fcs.core.cases import load_case
 from afti_fcs.core.controller import IntegratorPolicy
 from afti_fcs.core.errors import AftiError
-from afti_fcs.core.flight_conditions import check_name
 from afti_fcs.core.indices import FLIGHT_CONDITIONS, MANEUVERS, Surface
 from afti_fcs.core.maneuvers import PulseConvention
 from afti_fcs.core.plant import ActuatorOrder
@@ -47,9 +46,7 @@ def _add_case_args(p: argparse.ArgumentParser) -> None:
 
 
 def _case(args: argparse.Namespace):
-    check_name(args.flight_condition)
-    check_maneuver(args.maneuver)
-    return load_case(args.flight_condition, args.maneuver, check_model(args.model))
+    return load_case(args.flight_condition, args.maneuver, args.model)
 
 
 def _complex_list(values: np.ndarray) -> list[list[float]]:

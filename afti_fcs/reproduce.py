@@ -63,7 +63,7 @@ def _gain_summary(case: Case, design: CaseDesign) -> tuple[str, tuple[str, ...]]
 def run_case(case: Case) -> CaseRow:
     """Design and simulate one case for the report."""
     design = design_case(case)
-    result = simulate_case(case)
+    result = simulate_case(case, design=design)
     agreement, misprints = _gain_summary(case, design)
     return CaseRow(case, design, result, agreement, misprints)
 

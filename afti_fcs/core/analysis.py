@@ -97,8 +97,8 @@ def flight_path_angle_rad(result: SimulationResult) -> np.ndarray:
 
 
 def normal_velocity_fps(result: SimulationResult, u_fps: float) -> np.ndarray:
-    """Normal velocity change w = U alpha (ft/s), the translation maneuvers' result."""
-    return u_fps * result.x[:, State.ALPHA]
+    """Upward normal velocity change -U alpha (ft/s; body z points down), Ch. IV-1 translation."""
+    return -u_fps * result.x[:, State.ALPHA]
 
 
 def lateral_velocity_fps(result: SimulationResult, u_fps: float) -> np.ndarray:
@@ -112,16 +112,15 @@ def tracking_error(result: SimulationResult) -> np.ndarray:
 
 
 def tracking_scale(result: SimulationResult) -> np.ndarray:
-    """Per-output scale for judging tracking: the largest |v| of any element, per element.
+    """Per-output scale for judging tracking: the largest |v| among outputs of the same unit.
 
-    Elements commanded to zero are judged against the largest commanded
-    magnitude of their own kind (an absolute band), since a band relative to
-    a zero final value is meaningless.
+    Elements commanded to zero are so judged against an absolute band (the
+    largest command in their unit: g, rad/s or ft/s), since a band relative to
+    a zero final value is meaningless; a unit with no command uses the largest
+    command of any unit.
     """
     peak = np.max(np.abs(result.v), axis=0)
-    scale = peak.copy()
-    pairs = ((Output.A_NP, Output.A_YP), (Output.Q, Output.P), (Output.R, Output.Q))
-    for a, b in pairs:
-        scale[a] = max(scale[a], peak[b])
-        scale[b] = max(scale[b], peak[a])
+    scale = np.zeros_like(peak)
+    for group in ((Output.U,), (Output.A_NP, Output.A_YP), (Output.Q, Output.P, Output.R)):
+        scale[list(group)] = max(peak[list(group)])
     return np.where(scale > 0.0, scale, np.max(peak))

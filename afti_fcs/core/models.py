@@ -35,7 +35,6 @@ failed design plant built this way is Eq. 2-41 entry for entry (a test checks).
 
 from __future__ import annotations
 
-from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -301,11 +300,6 @@ class DesignPlant:
     mixing: np.ndarray
     failed_surface: Surface | None
 
-    @property
-    def n_slow(self) -> int:
-        """Dimension of x1, the states whose rates M feeds back (n - m = 8)."""
-        return self.model.n_states - self.model.B.shape[1]
-
 
 def actuator_poles(fc: FlightCondition) -> np.ndarray:
     """Poles (1/s) of the in-plant actuator lags: 20 for surfaces, 1 for thrust."""
@@ -365,19 +359,3 @@ def design_plant(
         mixing=_frozen(mix),
         failed_surface=failed_surface if kind is ModelKind.FAILED else None,
     )
-
-
-def pseudo_to_physical(kind: ModelKind, failed_surface: Surface = Surface.RIGHT_TAIL) -> Mapping[str, str]:
-    """Describe the mixing in words, for reports: physical surface -> expression."""
-    mix = mixing_matrix(kind, failed_surface)
-    names = control_names(kind, failed_surface)
-    out = {}
-    for surface in Surface:
-        terms = [
-            f"{'-' if w < 0 else '+'} {names[j]}" if abs(w) == 1 else f"{w:+g} {names[j]}"
-            for j, w in enumerate(mix[surface])
-            if w != 0.0
-        ]
-        text = " ".join(terms).lstrip("+ ").strip()
-        out[surface.label] = text if text else "floating (no command)"
-    return out

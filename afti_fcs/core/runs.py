@@ -9,7 +9,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 from afti_fcs.core.cases import Case, load_case
 from afti_fcs.core.flight_conditions import load_flight_condition
@@ -67,6 +67,7 @@ def simulate_case(
     options: SimulationOptions | None = None,
     *,
     command: Command | None = None,
+    design: CaseDesign | None = None,
 ) -> SimulationResult:
     """Fly ``case`` with its own gains (and, for a mid-run failure, its failed twin's).
 
@@ -78,12 +79,16 @@ def simulate_case(
         Defaults: :func:`default_duration_s`, no limits, exact discretisation.
     command : Command, optional
         Replaces the case's command (e.g. another pulse convention).
+    design : CaseDesign, optional
+        The case's design, when the caller has it already (saves designing twice).
     """
     command = command if command is not None else case.command
     if options is None:
         options = SimulationOptions(duration_s=default_duration_s(command))
     fc = load_flight_condition(case.flight_condition)
-    gains = design_case(case, failed_surface=options.failed_surface).gains
+    if design is None or design.plant.failed_surface not in (None, options.failed_surface):
+        design = design_case(case, failed_surface=options.failed_surface)
+    gains = design.gains
     failed_gains = None
     if case.kind is ModelKind.HEALTHY and options.failure_time_s is not None:
         twin = load_case(case.flight_condition, case.maneuver, ModelKind.FAILED)
@@ -97,8 +102,3 @@ def simulate_case(
         variant=case.variant,
         failed_gains=failed_gains,
     )
-
-
-def with_duration(options: SimulationOptions, duration_s: float) -> SimulationOptions:
-    """Copy of ``options`` with another duration."""
-    return replace(options, duration_s=duration_s)
