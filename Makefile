@@ -8,7 +8,7 @@ OUT ?= out
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 export ROS_DOMAIN_ID ?= 42
 
-.PHONY: demo test lint bench clean
+.PHONY: demo reproduce test lint bench bench-graph clean
 
 $(STAMP): requirements.txt setup.py setup.cfg package.xml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -17,7 +17,13 @@ $(STAMP): requirements.txt setup.py setup.cfg package.xml
 	$(BIN)/python -m pip install --quiet --no-deps -e .
 	touch $(STAMP)
 
+# The failure-reconfiguration demo through the node graph (MCAP + comparisons), then Race's blended stick.
 demo: $(STAMP)
+	$(BIN)/afti-fcs demo --out $(OUT)/demo
+	$(BIN)/afti-fcs demo --stick --out $(OUT)/demo_stick
+
+# All 56 thesis cases with the batch simulator: report.html + figures.
+reproduce: $(STAMP)
 	$(BIN)/afti-fcs reproduce --out $(OUT)/reproduce
 
 test: $(STAMP)
@@ -28,6 +34,10 @@ lint: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python bench/bench_reproduce.py
+
+# 10 min of real time per executor, then the lockstep speed (about 25 min in all).
+bench-graph: $(STAMP)
+	$(BIN)/python bench/bench_graph.py
 
 clean:
 	rm -rf $(OUT) build install log

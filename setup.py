@@ -16,6 +16,10 @@ setup(
         ("share/" + package_name + "/config/aircraft", glob("config/aircraft/*.yaml")),
         ("share/" + package_name + "/config/cases", glob("config/cases/*.yaml")),
         ("share/" + package_name + "/config/multi", glob("config/multi/*.yaml")),
+        ("share/" + package_name + "/config/yf16", glob("config/yf16/*.yaml")),
+        ("share/" + package_name + "/config/params/cases", glob("config/params/cases/*.yaml")),
+        ("share/" + package_name + "/config/params/demo", glob("config/params/demo/*.yaml")),
+        ("share/" + package_name + "/launch", glob("launch/*.launch.py")),
     ],
     install_requires=["setuptools", "numpy", "scipy", "pyyaml", "matplotlib", "tqdm"],
     zip_safe=True,
@@ -27,6 +31,12 @@ setup(
     entry_points={
         "console_scripts": [
             "afti-fcs = afti_fcs.cli:main",
+            "plant_node = afti_fcs.nodes.plant_node:main",
+            "controller_node = afti_fcs.nodes.controller_node:main",
+            "command_node = afti_fcs.nodes.command_node:main",
+            "failure_injector_node = afti_fcs.nodes.failure_injector_node:main",
+            "recorder_node = afti_fcs.nodes.recorder_node:main",
+            "stick_node = afti_fcs.nodes.stick_node:main",
         ],
     },
 )

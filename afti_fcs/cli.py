@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from afti_fcs import __version__
+from afti_fcs.blended_cli import add_parsers as add_blended_parsers
 from afti_fcs.core.cases import load_case
 from afti_fcs.core.controller import IntegratorPolicy
 from afti_fcs.core.errors import AftiError
@@ -25,6 +26,7 @@ from afti_fcs.core.maneuvers import PulseConvention
 from afti_fcs.core.plant import ActuatorOrder
 from afti_fcs.core.runs import default_duration_s, design_case, simulate_case
 from afti_fcs.core.simulation import Integration, SimulationOptions
+from afti_fcs.recording_cli import add_parsers as add_recording_parsers
 
 
 def _finite(text: str) -> float:
@@ -69,6 +71,7 @@ def cmd_design(args: argparse.Namespace) -> int:
         "sigma": list(case.parameters.sigma),
         "sampling_time_s": case.parameters.sampling_time_s,
         "closed_loop_spectral_radius": d.stability.spectral_radius,
+        "critical_delay_s": d.critical_delay_s(),
         "neutral_modes_at_z1": d.stability.neutral,
         "regular": d.gains.regular,
         "transmission_zeros_s": _complex_list(d.roots.transmission_zeros_s),
@@ -83,6 +86,7 @@ def cmd_design(args: argparse.Namespace) -> int:
         print(f"{case.case_id} (Table {case.table})")
         print("K0 =\n", d.gains.K0, "\nK1 =\n", d.gains.K1, sep="")
         print(f"closed-loop spectral radius {d.stability.spectral_radius:.5f} (+{d.stability.neutral} at z = 1)")
+        print(f"unstable beyond {d.critical_delay_s() * 1e3:.2f} ms of sensor-to-surface delay")
     return 0
 
 
@@ -131,6 +135,24 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_demo(args: argparse.Namespace) -> int:
+    """Fly the failure-reconfiguration demo through the node graph."""
+    from afti_fcs.demo import run_demo, run_stick_demo
+
+    if args.stick:
+        return run_stick_demo(Path(args.out))
+    return run_demo(Path(args.out), realtime=args.realtime)
+
+
+def cmd_params(args: argparse.Namespace) -> int:
+    """Regenerate the params files of the 56 cases and the demo."""
+    from afti_fcs.params_files import write_all
+
+    paths = write_all(Path(args.out))
+    print(f"wrote {len(paths)} params files under {args.out}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``afti-fcs``."""
     parser = argparse.ArgumentParser(prog="afti-fcs", description=__doc__.splitlines()[0])
@@ -160,6 +182,19 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="out/reproduce", help="output directory")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_reproduce)
+
+    p = sub.add_parser("demo", help="failure-reconfiguration demo: the node graph, recorded to MCAP, compared")
+    p.add_argument("--out", default="out/demo", help="output directory")
+    p.add_argument("--realtime", action="store_true", help="wall clock instead of lockstep")
+    p.add_argument("--stick", action="store_true", help="Race's blended stick (stick_node), healthy and failed tail")
+    p.set_defaults(func=cmd_demo)
+
+    p = sub.add_parser("params", help="regenerate the ROS 2 params files from the case tables")
+    p.add_argument("--out", default="config/params", help="output directory")
+    p.set_defaults(func=cmd_params)
+
+    add_blended_parsers(sub)
+    add_recording_parsers(sub)
     return parser
 
 

@@ -21,7 +21,8 @@ _DEG = 180.0 / np.pi
 _STYLE = {ModelKind.HEALTHY: {"color": "tab:blue", "ls": "-"}, ModelKind.FAILED: {"color": "tab:red", "ls": "--"}}
 
 
-def _save(fig, title: str, path: Path) -> Path:
+def save_figure(fig, title: str, path: Path) -> Path:
+    """Title, lay out, write (80 dpi) and close ``fig``; return ``path``."""
     fig.suptitle(title, fontsize=11)
     fig.tight_layout()
     fig.savefig(path, dpi=80)
@@ -29,7 +30,8 @@ def _save(fig, title: str, path: Path) -> Path:
     return path
 
 
-def _decorate(ax, title: str, unit: str) -> None:
+def decorate_axes(ax, title: str, unit: str) -> None:
+    """Title, unit label and grid in the small type of the thesis-layout figures."""
     ax.set_title(title, fontsize=9)
     ax.set_ylabel(unit, fontsize=8)
     ax.grid(True, alpha=0.3)
@@ -56,14 +58,14 @@ def response_figure(
     ]
     fig, axes = plt.subplots(4, 3, figsize=(11, 10), sharex=True)
     for ax, (name, unit, fn) in zip(axes.flat, quantities):
-        _decorate(ax, name, unit)
+        decorate_axes(ax, name, unit)
         for kind, run in runs.items():
             ax.plot(run.t_s, fn(run), label=labels[kind], **_STYLE[kind])
     axes.flat[-1].axis("off")
     axes.flat[0].legend(fontsize=8)
     for ax in axes[-1]:
         ax.set_xlabel("time (s)", fontsize=8)
-    return _save(fig, title, path)
+    return save_figure(fig, title, path)
 
 
 def surface_figure(
@@ -86,7 +88,7 @@ def surface_figure(
                 if key == "left_flaperon":
                     style["ls"] = ":"
                 ax.plot(runs[kind].t_s, values, label=f"{labels[kind]} {key}", **style)
-        _decorate(ax, name, "deg")
+        decorate_axes(ax, name, "deg")
         ax.legend(fontsize=7)
     for ax, (name, surface, unit) in zip(
         axes[1],
@@ -98,6 +100,6 @@ def surface_figure(
     ):
         for kind, run in runs.items():
             ax.plot(run.t_s, run.deflection_deg[:, surface], label=labels[kind], **_STYLE[kind])
-        _decorate(ax, name, unit)
+        decorate_axes(ax, name, unit)
         ax.set_xlabel("time (s)", fontsize=8)
-    return _save(fig, title, path)
+    return save_figure(fig, title, path)

@@ -6,12 +6,18 @@ both fly exactly one control law.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from enum import Enum
 
 import numpy as np
 
 from afti_fcs.core.errors import SimulationError
+from afti_fcs.core.indices import ModelKind, Surface
+from afti_fcs.core.models import mixing_matrix
 from afti_fcs.core.porter import PorterGains
+
+SWAP_TIME_EPS = 1e-9
+"""A sample within this fraction of T of the reconfiguration time counts as reaching it."""
 
 
 class IntegratorPolicy(str, Enum):
@@ -86,3 +92,102 @@ class PorterController:
             z = self.z.copy()
         self.gains = gains
         self.z = z
+
+
+@dataclass(frozen=True)
+class SampleOutput:
+    """What one controller sample computes (thesis units).
+
+    ``z`` is the integrator value used at this sample (before its update),
+    ``command`` the seven physical surface commands (rad; thrust dT).
+    """
+
+    u: np.ndarray
+    e: np.ndarray
+    w: np.ndarray
+    z: np.ndarray
+    command: np.ndarray
+    active: ModelKind
+    reconfigured: bool
+
+
+class ReconfigurableController:
+    """Porter's law with mixing and a scheduled swap to the failed-model gains.
+
+    The batch simulator and the ROS controller node both fly this object, so a
+    lockstep ROS run and a batch run compute the same numbers.
+
+    Parameters
+    ----------
+    gains : PorterGains
+        Gains of the model the run starts with.
+    start : ModelKind
+        HEALTHY or FAILED (the run starts with the surface already floating).
+    failed_gains : PorterGains, optional
+        Gains to swap to after a failure; None: no reconfiguration.
+    failed_surface : Surface
+        The surface the failed model leaves out.
+    policy : IntegratorPolicy
+        What the swap does to z.
+    """
+
+    def __init__(
+        self,
+        gains: PorterGains,
+        *,
+        start: ModelKind = ModelKind.HEALTHY,
+        failed_gains: PorterGains | None = None,
+        failed_surface: Surface = Surface.RIGHT_TAIL,
+        policy: IntegratorPolicy = IntegratorPolicy.KEEP,
+    ) -> None:
+        self.law = PorterController(gains)
+        self.active = start
+        self.failed_gains = failed_gains
+        self.failed_surface = failed_surface
+        self.policy = policy
+        self._mix = {k: mixing_matrix(k, failed_surface) for k in ModelKind}
+        self.reconfiguration_time_s: float | None = None
+        self.reconfigured_at_s: float | None = None
+
+    @property
+    def period_s(self) -> float:
+        """Sampling period T (s)."""
+        return self.law.period_s
+
+    @property
+    def gains(self) -> PorterGains:
+        """The gains in use."""
+        return self.law.gains
+
+    def schedule_reconfiguration(self, time_s: float) -> None:
+        """Swap gains at the first sample at or after ``time_s`` (no-op without failed gains)."""
+        if self.failed_gains is None or self.active is ModelKind.FAILED:
+            return
+        if self.reconfiguration_time_s is None or time_s < self.reconfiguration_time_s:
+            self.reconfiguration_time_s = time_s
+
+    def reconfiguration_due(self, t_s: float) -> bool:
+        """Whether the sample at ``t_s`` is the one that must use the failed-model gains first."""
+        if self.reconfiguration_time_s is None or self.active is ModelKind.FAILED:
+            return False
+        return t_s >= self.reconfiguration_time_s - SWAP_TIME_EPS * self.period_s
+
+    def reconfigure_now(self, t_s: float) -> None:
+        """Swap to the failed-model gains before computing the sample at ``t_s``."""
+        assert self.failed_gains is not None  # reconfiguration_due checked it
+        output_map = self._mix[ModelKind.FAILED].T @ self._mix[ModelKind.HEALTHY]
+        self.law.reconfigure(self.failed_gains, self.policy, output_map)
+        self.active = ModelKind.FAILED
+        self.reconfigured_at_s = t_s
+
+    def sample(self, t_s: float, v: np.ndarray, y: np.ndarray, x1dot: np.ndarray) -> SampleOutput:
+        """One sample at ``t_s``: swap gains if due, then u, e and the surface commands."""
+        reconfigured = self.reconfiguration_due(t_s)
+        if reconfigured:
+            self.reconfigure_now(t_s)
+        w = self.law.feedback(y, x1dot)
+        z = self.law.z.copy()
+        u, e = self.law.step(np.asarray(v, dtype=float), w)
+        return SampleOutput(
+            u=u, e=e, w=w, z=z, command=self._mix[self.active] @ u, active=self.active, reconfigured=reconfigured
+        )

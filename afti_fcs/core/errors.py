@@ -25,3 +25,7 @@ class DesignError(AftiError):
 
 class SimulationError(AftiError):
     """A simulation was asked for something it cannot do (e.g. NaN input)."""
+
+
+class MessageError(AftiError):
+    """A message on a topic does not have the expected names, length or finite values."""

@@ -23,6 +23,7 @@ from afti_fcs.core.simulation import (
     SimulationOptions,
     SimulationResult,
     closed_loop_matrix,
+    critical_delay_s,
     loop_stability,
     simulate,
 )
@@ -37,6 +38,11 @@ class CaseDesign:
     gains: PorterGains
     roots: AsymptoticRoots
     stability: LoopStability
+    loop_plant: AircraftPlant
+
+    def critical_delay_s(self) -> float:
+        """Smallest sensor-to-surface delay (s) that destabilises this loop (see simulation.critical_delay_s)."""
+        return critical_delay_s(self.loop_plant, self.gains, self.plant.mixing)
 
 
 def design_case(case: Case, *, failed_surface: Surface = Surface.RIGHT_TAIL) -> CaseDesign:
@@ -53,7 +59,12 @@ def design_case(case: Case, *, failed_surface: Surface = Surface.RIGHT_TAIL) -> 
         sim_plant.set_failed(frozenset({failed_surface}))
     stability = loop_stability(closed_loop_matrix(sim_plant, gains, plant.mixing))
     return CaseDesign(
-        case=case, plant=plant, gains=gains, roots=asymptotic_roots(plant.model, gains), stability=stability
+        case=case,
+        plant=plant,
+        gains=gains,
+        roots=asymptotic_roots(plant.model, gains),
+        stability=stability,
+        loop_plant=sim_plant,
     )
 
 

@@ -17,11 +17,11 @@ from enum import Enum
 import numpy as np
 import scipy.integrate
 
-from afti_fcs.core.controller import IntegratorPolicy, PorterController
+from afti_fcs.core.controller import IntegratorPolicy, ReconfigurableController
 from afti_fcs.core.errors import SimulationError
 from afti_fcs.core.flight_conditions import FlightCondition
 from afti_fcs.core.indices import N_AIRCRAFT_STATES, ModelKind, OutputVariant, Surface
-from afti_fcs.core.models import control_names, mixing_matrix
+from afti_fcs.core.models import control_names
 from afti_fcs.core.plant import ActuatorOrder, AircraftPlant, SurfaceLimits
 from afti_fcs.core.porter import PorterGains, zoh
 
@@ -133,19 +133,66 @@ class SimulationResult:
 CommandFunction = Callable[[float], np.ndarray]
 
 
-def closed_loop_matrix(plant: AircraftPlant, gains: PorterGains, mixing: np.ndarray) -> np.ndarray:
-    """Transition matrix of the complete sampled-data loop on [x_plant, z].
+def closed_loop_matrix(
+    plant: AircraftPlant, gains: PorterGains, mixing: np.ndarray, *, delay_s: float = 0.0
+) -> np.ndarray:
+    """Transition matrix of the complete sampled-data loop on [x_plant, z] (and u(k-1) with a delay).
 
     x(k+1) = Phi x + Psi mix u, u = (1/T)(K0 (v - F x) + K1 z),
     z(k+1) = z + T (v - F x); the plant includes the external actuator lags.
+    With a computation/transport delay 0 < d < T, u(k) reaches the surfaces at
+    kT + d: x(k+1) = Phi x + e^{A(T-d)} Psi(d) mix u(k-1) + Psi(T-d) mix u(k).
     """
     T = gains.parameters.sampling_time_s
+    if not 0.0 <= delay_s < T:
+        raise SimulationError(f"delay must be in [0, T) = [0, {T}) s, found {delay_s!r}")
     phi, psi = zoh(plant.A, plant.B, T)
     F = plant.feedback_matrix(gains.M)
-    G = psi @ mixing
-    top = np.hstack([phi - G @ gains.K0 @ F / T, G @ gains.K1 / T])
-    bottom = np.hstack([-T * F, np.eye(gains.K0.shape[1])])
-    return np.vstack([top, bottom])
+    m = gains.K0.shape[1]
+    ku_x, ku_z = -gains.K0 @ F / T, gains.K1 / T
+    if delay_s == 0.0:
+        G = psi @ mixing
+        top = np.hstack([phi + G @ ku_x, G @ ku_z])
+        bottom = np.hstack([-T * F, np.eye(m)])
+        return np.vstack([top, bottom])
+    phi_rest, psi_rest = zoh(plant.A, plant.B, T - delay_s)
+    _, psi_delay = zoh(plant.A, plant.B, delay_s)
+    G0 = psi_rest @ mixing
+    G1 = phi_rest @ psi_delay @ mixing
+    return np.vstack(
+        [
+            np.hstack([phi + G0 @ ku_x, G0 @ ku_z, G1]),
+            np.hstack([-T * F, np.eye(m), np.zeros((m, m))]),
+            np.hstack([ku_x, ku_z, np.zeros((m, m))]),
+        ]
+    )
+
+
+def critical_delay_s(
+    plant: AircraftPlant, gains: PorterGains, mixing: np.ndarray, *, resolution_s: float = 1e-5
+) -> float:
+    """The smallest sensor-to-surface delay (s) that makes the sampled-data loop unstable.
+
+    Porter's high-gain law assumes the command reaches the surfaces at the
+    sampling instant (Appendix A); a distributed loop adds transport and
+    compute time. Bisection on [0, T) for the first delay where the spectral
+    radius (z = 1 modes excluded) reaches 1; T if none does.
+    """
+    T = gains.parameters.sampling_time_s
+
+    def stable(d: float) -> bool:
+        return loop_stability(closed_loop_matrix(plant, gains, mixing, delay_s=d)).spectral_radius < 1.0
+
+    if not stable(0.0):
+        return 0.0
+    hi = T * (1.0 - 1e-9)
+    if stable(hi):
+        return T
+    lo = 0.0
+    while hi - lo > resolution_s:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if stable(mid) else (lo, mid)
+    return hi
 
 
 NEUTRAL_TOLERANCE = 1e-4
@@ -192,30 +239,101 @@ def loop_stability(matrix: np.ndarray) -> LoopStability:
     )
 
 
-class _Stepper:
-    """Advances the plant over [t0, t1] with a held command."""
+FAILURE_TIME_EPS = 1e-9
+"""Sample instants within this fraction of T of an event count as coinciding with it."""
+
+
+def failure_in_period(failure_time_s: float, t0: float, t1: float, period_s: float) -> bool:
+    """Whether a failure at ``failure_time_s`` happens during the hold [t0, t1)."""
+    eps = FAILURE_TIME_EPS * period_s
+    return t0 - eps <= failure_time_s < t1 - eps
+
+
+class PlantStepper:
+    """Advances the plant over [t0, t1] with a held command (the batch and ROS plants share it).
+
+    EXACT is the ZOH transition matrix of the linear plant. FINE (needed once
+    limits make the plant nonlinear) takes the exact ZOH solution where it is
+    valid, i.e. where no surface reaches a position or rate limit: it checks
+    the exact solution at :data:`LIMIT_CHECKS` points across the step and,
+    only if a limit is touched, integrates that step with RK45 (rtol 1e-9) on
+    the limited dynamics. The result is the same trajectory as RK45 throughout
+    (to its tolerance) at a fraction of the cost, which the real-time plant needs.
+    """
+
+    LIMIT_CHECKS = 4
 
     def __init__(self, plant: AircraftPlant, method: Integration) -> None:
         self.plant = plant
         self.method = method
         self._cache: dict[tuple[frozenset[Surface], float], tuple[np.ndarray, np.ndarray]] = {}
 
+    def _zoh(self, dt: float) -> tuple[np.ndarray, np.ndarray]:
+        key = (self.plant.failed, round(dt, 12))
+        if key not in self._cache:
+            if len(self._cache) >= 64:  # real time steps by arbitrary dt: keep the cache bounded
+                self._cache.clear()
+            self._cache[key] = zoh(self.plant.A, self.plant.B, dt)
+        return self._cache[key]
+
+    def _within_limits(self, x: np.ndarray, cmd: np.ndarray) -> bool:
+        """No surface at or beyond a position limit, none at its rate limit (margin 1e-9)."""
+        limits = self.plant.limits
+        if limits is None:
+            return True
+        d = self.plant.deflections(x)
+        rate = (self.plant.A @ x + self.plant.B @ cmd)[self.plant.deflection_slice]
+        margin = 1.0 - 1e-9
+        return bool(
+            np.all(np.abs(d) < limits.position_rad * margin) and np.all(np.abs(rate) < limits.rate_rad_s * margin)
+        )
+
+    def _exact_if_unlimited(self, x: np.ndarray, cmd: np.ndarray, dt: float) -> np.ndarray | None:
+        """The exact ZOH state after ``dt`` if no limit is touched on the way, else None."""
+        if not self._within_limits(x, cmd):
+            return None
+        phi, psi = self._zoh(dt / self.LIMIT_CHECKS)
+        y = x
+        for _ in range(self.LIMIT_CHECKS):
+            y = phi @ y + psi @ cmd
+            if not self._within_limits(y, cmd):
+                return None
+        return y
+
     def advance(self, x: np.ndarray, cmd: np.ndarray, t0: float, t1: float) -> np.ndarray:
+        """State at ``t1`` from ``x`` at ``t0`` with ``cmd`` held (exact ZOH, or RK45 where limits act)."""
         dt = t1 - t0
         if dt <= 0.0:
             return x
         if self.method is Integration.EXACT:
-            key = (self.plant.failed, round(dt, 12))
-            if key not in self._cache:
-                self._cache[key] = zoh(self.plant.A, self.plant.B, dt)
-            phi, psi = self._cache[key]
+            phi, psi = self._zoh(dt)
             return phi @ x + psi @ cmd
+        exact = self._exact_if_unlimited(x, cmd, dt)
+        if exact is not None:
+            return exact
         sol = scipy.integrate.solve_ivp(
             self.plant.dynamics, (t0, t1), x, args=(cmd,), method="RK45", rtol=1e-9, atol=1e-12
         )
         if not sol.success:
             raise SimulationError(f"integration failed between {t0:.3f} s and {t1:.3f} s: {sol.message}")
         return sol.y[:, -1]
+
+    def advance_across_failure(
+        self, x: np.ndarray, cmd: np.ndarray, t0: float, t1: float, failure_time_s: float, failed: frozenset[Surface]
+    ) -> np.ndarray:
+        """Advance over [t0, t1] with ``failed`` floating free from ``failure_time_s`` (state carries over)."""
+        x = self.advance(x, cmd, t0, failure_time_s)
+        self.plant.set_failed(failed)
+        return self.advance(x, cmd, failure_time_s, t1)
+
+
+def plant_surfaces(plant: AircraftPlant, x: np.ndarray, command: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Deflections and rates of the seven effectors (rad, rad/s); NaN for a floating surface."""
+    deflection = np.array(plant.deflections(x), dtype=float)
+    rate = plant.surface_rates(x, command)
+    for s in plant.failed:
+        deflection[s] = rate[s] = np.nan  # floating: deflection not modelled
+    return deflection, rate
 
 
 def simulate(
@@ -253,16 +371,21 @@ def simulate(
     limits = SurfaceLimits.from_table(fc) if options.limits else None
     plant = AircraftPlant(fc, variant=variant, actuator_order=options.actuator_order, limits=limits)
     failure = frozenset({options.failed_surface})
-    mixes = {k: mixing_matrix(k, options.failed_surface) for k in ModelKind}
     failure_time = None
     if kind is ModelKind.FAILED:
         plant.set_failed(failure)
     elif options.failure_time_s is not None:
         failure_time = options.failure_time_s
-    reconfig_time = None if failure_time is None or failed_gains is None else failure_time + options.detection_delay_s
-    controller = PorterController(gains)
-    active = kind
-    stepper = _Stepper(plant, options.resolved_integration)
+    controller = ReconfigurableController(
+        gains,
+        start=kind,
+        failed_gains=failed_gains,
+        failed_surface=options.failed_surface,
+        policy=options.integrator_policy,
+    )
+    if failure_time is not None:
+        controller.schedule_reconfiguration(failure_time + options.detection_delay_s)
+    stepper = PlantStepper(plant, options.resolved_integration)
 
     n = n_steps + 1
     rec = {name: np.zeros((n, 6)) for name in ("y", "v", "w", "e", "z", "u")}
@@ -271,43 +394,28 @@ def simulate(
     defl = np.zeros((n, 7))
     rates = np.zeros((n, 7))
     active_log = np.empty(n, dtype=object)
-    reconfigured_at = None
     x = np.zeros(plant.n_states)
-    eps = 1e-9 * T
     for k in range(n):
         t = k * T
-        if reconfig_time is not None and reconfigured_at is None and t >= reconfig_time - eps:
-            assert failed_gains is not None
-            output_map = mixes[ModelKind.FAILED].T @ mixes[ModelKind.HEALTHY]
-            controller.reconfigure(failed_gains, options.integrator_policy, output_map)
-            active = ModelKind.FAILED
-            reconfigured_at = t
         y, x1dot = plant.measure(x)
-        w = controller.feedback(y, x1dot)
         v = np.asarray(command(t), dtype=float)
-        z_used = controller.z.copy()
-        u, e = controller.step(v, w)
-        cmd = mixes[active] @ u
-        for name, value in (("y", y), ("v", v), ("w", w), ("e", e), ("z", z_used), ("u", u)):
+        out = controller.sample(t, v, y, x1dot)
+        for name, value in (("y", y), ("v", v), ("w", out.w), ("e", out.e), ("z", out.z), ("u", out.u)):
             rec[name][k] = value
         xs[k] = x[:N_AIRCRAFT_STATES]
-        cmds[k] = cmd
-        defl[k] = plant.deflections(x)
-        rates[k] = plant.surface_rates(x, cmd)
-        for s in plant.failed:
-            defl[k, s] = rates[k, s] = np.nan  # floating: deflection not modelled
-        active_log[k] = active.value
+        cmds[k] = out.command
+        defl[k], rates[k] = plant_surfaces(plant, x, out.command)
+        active_log[k] = out.active.value
         if k == n - 1:
             break
         t_next = (k + 1) * T
-        if failure_time is not None and not plant.failed and t - eps <= failure_time < t_next - eps:
-            x = stepper.advance(x, cmd, t, failure_time)
-            plant.set_failed(failure)
-            x = stepper.advance(x, cmd, failure_time, t_next)
+        if failure_time is not None and not plant.failed and failure_in_period(failure_time, t, t_next, T):
+            x = stepper.advance_across_failure(x, out.command, t, t_next, failure_time, failure)
         else:
-            x = stepper.advance(x, cmd, t, t_next)
+            x = stepper.advance(x, out.command, t, t_next)
         if not np.all(np.isfinite(x)):
             raise SimulationError(f"the state left the finite range at t = {t_next:.2f} s (unstable loop)")
+    reconfigured_at = controller.reconfigured_at_s
     return SimulationResult(
         t_s=np.arange(n) * T,
         x=xs,

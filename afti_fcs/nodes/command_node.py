@@ -1,0 +1,116 @@
+"""command_node: the pilot's command vector v(t) for the seven maneuvers.
+
+Flies the Table 4-1 maneuvers as the case tables give them (steps and pulses,
+ramp times, q = 32.2/U A_np, r = 32.2/U A_yp, the roll's r - p alpha_T = 0),
+as a scripted sequence of segments so one run can fly maneuver, failure,
+maneuver. ``segments.*`` are parallel arrays, one entry per segment:
+maneuver, start time (s), magnitude (thesis units: g for A_np/A_yp, rad/s for
+q, p, r; 0 = the thesis' magnitude) and duration (s; pulse length, or how long
+a step is held; 0 = the thesis' pulse, a step held to the end).
+
+Publishes /afti/reference in SI: in lockstep one message per tick, stamped
+t_k; in real time every T.
+"""
+
+from __future__ import annotations
+
+import sys
+
+from diagnostic_msgs.msg import DiagnosticStatus
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Header
+
+from afti_fcs.core.errors import ConfigError
+from afti_fcs.core.maneuvers import PulseConvention
+from afti_fcs.core.scenario import CommandSchedule, Segment, command_schedule
+from afti_fcs.core.units import OUTPUT_NAMES, outputs_to_si
+from afti_fcs.nodes import topics
+from afti_fcs.nodes.base import AftiNode, Mode
+from afti_fcs.nodes.lockstep import sample_index
+from afti_fcs.nodes.messages import joint_state, stamp_ns
+from afti_fcs.nodes.parameters import declare, declare_case, named
+from afti_fcs.nodes.startup import run_node
+
+
+class CommandNode(AftiNode):
+    """The command generator (see module docstring)."""
+
+    def __init__(self) -> None:
+        super().__init__("command_node")
+        self.flight_condition, maneuver = declare_case(self)
+        self.period_s = declare(self, "sampling_time_s", 0.02, "command period T (s)", low=1e-3, high=1.0)
+        self.period_ns = int(round(self.period_s * 1e9))
+        maneuvers = declare(self, "segments.maneuvers", [maneuver], "maneuver of each segment")
+        n = len(maneuvers)
+        starts = declare(self, "segments.start_times_s", [0.0] * n, "start time of each segment (s)")
+        magnitudes = declare(
+            self, "segments.magnitudes", [0.0] * n, "magnitude of each segment (g or rad/s; 0: the thesis')"
+        )
+        durations = declare(
+            self,
+            "segments.durations_s",
+            [0.0] * n,
+            "duration of each segment (s; 0: the thesis' pulse, or a step held to the end)",
+        )
+        convention = PulseConvention(
+            declare(
+                self,
+                "pulse_convention",
+                PulseConvention.HOLD_BETWEEN_RAMPS.value,
+                "pulse reading: hold_between_ramps or half_height",
+                choices=[c.value for c in PulseConvention],
+            )
+        )
+        for name, values in (
+            ("segments.start_times_s", starts),
+            ("segments.magnitudes", magnitudes),
+            ("segments.durations_s", durations),
+        ):
+            if len(values) != n:
+                raise ConfigError(f"parameter '{name}' has {len(values)} entries; segments.maneuvers has {n}")
+        segments = [
+            Segment(m, float(t0), float(a) if a else None, float(d) if d else None)
+            for m, t0, a, d in zip(maneuvers, starts, magnitudes, durations)
+        ]
+        self.schedule: CommandSchedule = named(
+            self, "segments.maneuvers", lambda: command_schedule(self.flight_condition, segments, convention=convention)
+        )
+        self.reference_pub = self.create_publisher(JointState, topics.REFERENCE.name, topics.REFERENCE.qos)
+        self.published = 0
+        if self.mode is Mode.LOCKSTEP:
+            self.create_subscription(Header, topics.TICK.name, self._on_tick, topics.TICK.qos)
+        else:
+            self.create_timer(self.period_s, self._on_timer)
+        self.get_logger().info(
+            f"{self.flight_condition}: {n} segment(s) {', '.join(maneuvers)}; commands end at "
+            f"{self.schedule.end_time_s:.2f} s"
+        )
+
+    def _publish(self, stamp: int, t_s: float) -> None:
+        v = self.schedule.value(t_s)
+        self.reference_pub.publish(joint_state(stamp, OUTPUT_NAMES, outputs_to_si(v)))
+        self.published += 1
+
+    def _on_tick(self, msg: Header) -> None:
+        stamp = stamp_ns(msg.stamp)
+        # t_k from the sample index, exactly as the batch simulator forms k*T.
+        self._publish(stamp, sample_index(stamp, self.period_ns) * self.period_s)
+
+    def _on_timer(self) -> None:
+        if self.run_start_ns is None:
+            return
+        now = self.now_ns()
+        self._publish(now, max(0.0, self.run_time_s(now)))
+
+    def diagnostic_status(self) -> tuple[bytes, str, dict[str, object]]:
+        """Messages published so far."""
+        return DiagnosticStatus.OK, "commanding", {"published": self.published, "segments": len(self.schedule.commands)}
+
+
+def main(args: list[str] | None = None) -> int:
+    """Console script ``command_node``."""
+    return run_node(CommandNode, "command_node", args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

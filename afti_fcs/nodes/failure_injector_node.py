@@ -1,0 +1,144 @@
+"""failure_injector_node: announces the surface failure, on schedule or by hand.
+
+Publishes the failure event on /afti/failure (latched, so a node that joins
+late still sees it), stamped with the failure instant, at ``failure_time_s``
+of run time (negative: none scheduled), and offers the std_srvs/Trigger
+service /afti/failure_injector/trigger to inject it now. The failure type is
+a parameter: ``<surface>_floating`` for any physical surface (the thesis'
+is ``right_tail_floating``).
+
+Lockstep: it answers every tick k with /afti/failure/status (healthy, or the
+failure if it happens before t_k+1), which the plant and the controller wait
+for, so they split the step at exactly the failure time.
+"""
+
+from __future__ import annotations
+
+import sys
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from std_msgs.msg import Header
+from std_srvs.srv import Trigger
+
+from afti_fcs.core.simulation import FAILURE_TIME_EPS
+from afti_fcs.nodes import topics
+from afti_fcs.nodes.base import AftiNode, Mode
+from afti_fcs.nodes.lockstep import sample_index
+from afti_fcs.nodes.messages import diagnostic_array, stamp_ns
+from afti_fcs.nodes.parameters import declare, declare_failure
+from afti_fcs.nodes.startup import run_node
+
+FAILURE_NAME = "afti_fcs/failure"
+
+
+class FailureInjectorNode(AftiNode):
+    """The failure injector (see module docstring)."""
+
+    def __init__(self) -> None:
+        super().__init__("failure_injector_node")
+        self.failure = declare_failure(self)
+        self.failure_time_s = declare(
+            self, "failure_time_s", 2.0, "run time of the scheduled failure (s); negative: only by hand"
+        )
+        self.period_s = declare(self, "sampling_time_s", 0.02, "control period T (s)", low=1e-3, high=1.0)
+        self.period_ns = int(round(self.period_s * 1e9))
+        self.scheduled = self.failure_time_s >= 0.0
+        self.failed_at_s: float | None = None
+        self.source = ""
+        self.last_tick_k = -1
+        self.event_pub = self.create_publisher(DiagnosticArray, topics.FAILURE.name, topics.FAILURE.qos)
+        self.status_pub = self.create_publisher(DiagnosticArray, topics.FAILURE_STATUS.name, topics.FAILURE_STATUS.qos)
+        self.create_service(Trigger, topics.TRIGGER_SERVICE, self._on_trigger)
+        if self.mode is Mode.LOCKSTEP:
+            self.create_subscription(Header, topics.TICK.name, self._on_tick, topics.TICK.qos)
+        when = f"at t = {self.failure_time_s} s" if self.scheduled else "by hand only"
+        self.get_logger().info(f"{self.failure.name} {when} (service {topics.TRIGGER_SERVICE})")
+
+    def _values(self) -> dict[str, object]:
+        return {
+            "failed": "true" if self.failed_at_s is not None else "false",
+            "failure_type": self.failure.name,
+            "surface": self.failure.surface.label,
+            "failure_time_s": self.failed_at_s if self.failed_at_s is not None else "none",
+            "time_s": self.failed_at_s if self.failed_at_s is not None else "none",
+            "source": self.source,
+        }
+
+    def _fail(self, t_s: float, source: str) -> None:
+        """The surface fails at run time ``t_s``: publish the latched event and log it."""
+        if self.failed_at_s is not None:
+            return
+        self.failed_at_s = t_s
+        self.source = source
+        stamp = (self.run_start_ns or 0) + int(round(t_s * 1e9))
+        self.event_pub.publish(
+            diagnostic_array(
+                stamp,
+                FAILURE_NAME,
+                self.failure.description,
+                self._values(),
+                level=DiagnosticStatus.ERROR,
+                hardware_id=self.failure.surface.label,
+            )
+        )
+        self.publish_event(
+            "failure", stamp, level=DiagnosticStatus.ERROR, failure_type=self.failure.name, source=source
+        )
+
+    def _on_tick(self, msg: Header) -> None:
+        stamp = stamp_ns(msg.stamp)
+        k = sample_index(stamp, self.period_ns)
+        self.last_tick_k = k
+        t_next = (k + 1) * self.period_s
+        if (
+            self.scheduled
+            and self.failed_at_s is None
+            and self.failure_time_s < t_next - FAILURE_TIME_EPS * self.period_s
+        ):
+            self._fail(self.failure_time_s, "scheduled")
+        level = DiagnosticStatus.ERROR if self.failed_at_s is not None else DiagnosticStatus.OK
+        message = self.failure.description if self.failed_at_s is not None else "healthy"
+        self.status_pub.publish(diagnostic_array(stamp, FAILURE_NAME, message, self._values(), level=level))
+
+    def on_run_start(self) -> None:
+        """Real time: arm the one-shot timer of the scheduled failure."""
+        if self.scheduled:
+            delay = max(0.0, self.failure_time_s - self.run_time_s(self.now_ns()))
+            self.one_shot = self.create_timer(delay, self._on_schedule)
+
+    def _on_schedule(self) -> None:
+        self.one_shot.cancel()
+        self._fail(self.run_time_s(self.now_ns()), "scheduled")
+
+    def _on_trigger(self, request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
+        if self.failed_at_s is not None:
+            response.success = False
+            response.message = f"{self.failure.name} already injected at t = {self.failed_at_s:.3f} s"
+            return response
+        if self.mode is Mode.LOCKSTEP:
+            t_s = (self.last_tick_k + 1) * self.period_s  # the next sample boundary
+        elif self.run_start_ns is None:
+            response.success = False
+            response.message = "the run has not started (no /afti/run_start yet)"
+            return response
+        else:
+            t_s = self.run_time_s(self.now_ns())
+        self._fail(t_s, "service")
+        response.success = True
+        response.message = f"{self.failure.name} injected at t = {t_s:.3f} s"
+        return response
+
+    def diagnostic_status(self) -> tuple[bytes, str, dict[str, object]]:
+        """Whether the failure has been injected."""
+        if self.failed_at_s is None:
+            return DiagnosticStatus.OK, "armed" if self.scheduled else "idle", self._values()
+        return DiagnosticStatus.ERROR, self.failure.description, self._values()
+
+
+def main(args: list[str] | None = None) -> int:
+    """Console script ``failure_injector_node``."""
+    return run_node(FailureInjectorNode, "failure_injector_node", args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

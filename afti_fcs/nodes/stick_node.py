@@ -1,0 +1,213 @@
+"""stick_node: the pilot's longitudinal stick, blended into g command + direct lift (Race 1978).
+
+Runs instead of command_node. The stick command (g of normal acceleration) is split by
+:class:`afti_fcs.core.stick_blending.StickBlender`: the low-passed part K10/(s+K10) flies
+the conventional g command (A_np with q = 32.2/U A_np, Eq. 4-5), the washed-out part
+s/(s+K10) direct lift (longitudinal translation: A_np with q = 0). Since the two add up
+to one, A_np follows the stick at once and q builds up with time constant 1/K10.
+
+Stick input (``stick_source``):
+
+* ``topic``: ``/afti/stick`` (sensor_msgs/Joy). ``axes[stick_axis]`` times
+  ``stick_gradient_g`` is the stick command in g; a positive command is aft stick (pull,
+  nose up, positive A_np). A device whose axis is positive forward takes a negative
+  gradient. A message with a NaN/inf value or too few axes is rejected with a warning
+  (and an ``input_rejected`` event); the last valid value is kept.
+* ``script``: a ramped step of ``script.step_g`` g at ``script.step_time_s`` (ramp
+  ``script.ramp_time_s``), for deterministic runs and the demo. The gradient does not
+  apply: the script is in g.
+
+Publishes /afti/reference (SI, names as command_node's) and /afti/stick/blend (the
+stick command and its two parts, m/s^2). Lockstep: one message per tick k, stamped t_k,
+the topic stick being the last valid message stamped <= t_k (a message that arrives after
+its tick counts from the next one). Real time: every T after /afti/run_start, the filter
+advanced exactly over the measured interval.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+
+from diagnostic_msgs.msg import DiagnosticStatus
+from sensor_msgs.msg import JointState, Joy
+from std_msgs.msg import Header
+
+from afti_fcs.core.errors import ConfigError, MessageError
+from afti_fcs.core.flight_conditions import check_name
+from afti_fcs.core.indices import FLIGHT_CONDITIONS
+from afti_fcs.core.stick_blending import BlendedSample, StickBlender, StickScript, check_k10, stick_blender
+from afti_fcs.core.units import G_MPS2, OUTPUT_NAMES, outputs_to_si
+from afti_fcs.nodes import topics
+from afti_fcs.nodes.base import AftiNode, Mode
+from afti_fcs.nodes.lockstep import sample_index
+from afti_fcs.nodes.messages import joint_state, stamp_ns
+from afti_fcs.nodes.parameters import declare, named
+from afti_fcs.nodes.startup import run_node
+
+STICK_SOURCES = ("topic", "script")
+
+
+class StickNode(AftiNode):
+    """The blended-stick command generator (see module docstring)."""
+
+    def __init__(self) -> None:
+        super().__init__("stick_node")
+        self.flight_condition = declare(
+            self, "flight_condition", None, f"flight condition, one of {', '.join(FLIGHT_CONDITIONS)}", value_type=str
+        )
+        named(self, "flight_condition", lambda: check_name(self.flight_condition))
+        self.period_s = declare(self, "sampling_time_s", 0.02, "command period T (s)", low=1e-3, high=1.0)
+        self.period_ns = int(round(self.period_s * 1e9))
+        k10 = declare(
+            self,
+            "k10",
+            0.1,
+            "blending break frequency K10 (1/s): K10/(s+K10) to the g command, s/(s+K10) to direct lift "
+            "(Race 1978 flew 0.1; larger K10 washes the direct lift out sooner)",
+            low=1e-3,
+            high=1e3,
+        )
+        named(self, "k10", lambda: check_k10(k10))
+        self.gradient_g = declare(
+            self,
+            "stick_gradient_g",
+            1.0,
+            "g of normal acceleration per unit of the stick axis (negative: the axis is positive forward)",
+            low=-20.0,
+            high=20.0,
+        )
+        if self.gradient_g == 0.0:
+            raise ConfigError("parameter 'stick_gradient_g' must not be 0 (the stick would command nothing)")
+        self.axis = declare(self, "stick_axis", 0, "index in Joy.axes of the longitudinal stick", low=0, high=63)
+        self.source = declare(
+            self,
+            "stick_source",
+            "topic",
+            f"where the stick comes from: topic ({topics.STICK.name}) or script",
+            choices=STICK_SOURCES,
+        )
+        step_g = declare(self, "script.step_g", 0.0, "script: stick command after the step (g)", low=-10.0, high=10.0)
+        step_time = declare(self, "script.step_time_s", 1.0, "script: run time of the step (s)", low=0.0)
+        ramp = declare(self, "script.ramp_time_s", 0.0, "script: ramp from 0 to step_g (s; 0: a true step)", low=0.0)
+        self.script = named(self, "script.step_g", lambda: StickScript(step_g, step_time, ramp))
+        self.blender: StickBlender = named(
+            self, "k10", lambda: stick_blender(self.flight_condition, k10_per_s=k10, period_s=self.period_s)
+        )
+
+        self.stick_g = 0.0  # the last valid stick command (g); neutral until a message comes
+        self.pending: list[tuple[int, float]] = []  # lockstep, topic: valid (stamp_ns, g) not yet due
+        self.received = 0
+        self.rejected = 0
+        self.published = 0
+        self.last_k = -1
+        self.last: BlendedSample | None = None
+        self.run_start_ns: int | None = None
+        self.last_sample_ns: int | None = None
+
+        self.reference_pub = self.create_publisher(JointState, topics.REFERENCE.name, topics.REFERENCE.qos)
+        self.blend_pub = self.create_publisher(JointState, topics.STICK_BLEND.name, topics.STICK_BLEND.qos)
+        if self.source == "topic":
+            self.create_subscription(Joy, topics.STICK.name, self._on_stick, topics.STICK.qos)
+        if self.mode is Mode.LOCKSTEP:
+            self.create_subscription(Header, topics.TICK.name, self._on_tick, topics.TICK.qos)
+        else:
+            self.create_subscription(Header, topics.RUN_START.name, self._on_run_start, topics.RUN_START.qos)
+            self.create_timer(self.period_s, self._on_timer)
+        where = (
+            f"{topics.STICK.name} axis {self.axis} x {self.gradient_g} g"
+            if self.source == "topic"
+            else f"script: {step_g} g step at {step_time} s (ramp {ramp} s)"
+        )
+        self.get_logger().info(
+            f"{self.flight_condition}: K10 = {k10} 1/s, U = {self.blender.u_fps} ft/s, stick from {where}"
+        )
+
+    # -- stick input ---------------------------------------------------------------
+    def _read_stick(self, msg: Joy) -> float:
+        """The stick command (g) of ``msg``; MessageError if it has no usable value."""
+        if len(msg.axes) <= self.axis:
+            raise MessageError(f"{topics.STICK.name}: expected at least {self.axis + 1} axes, found {len(msg.axes)}")
+        value = float(msg.axes[self.axis])
+        if not math.isfinite(value):
+            raise MessageError(f"{topics.STICK.name}: non-finite stick value {value!r} on axis {self.axis}")
+        return value * self.gradient_g
+
+    def _on_stick(self, msg: Joy) -> None:
+        stamp = stamp_ns(msg.header.stamp)
+        try:
+            g = self._read_stick(msg)
+        except MessageError as exc:
+            self.rejected += 1
+            self.get_logger().warning(f"rejected: {exc}; keeping {self.stick_g} g", throttle_duration_sec=1.0)
+            self.publish_event("input_rejected", stamp, level=DiagnosticStatus.WARN, reason=str(exc))
+            return
+        self.received += 1
+        if self.mode is Mode.LOCKSTEP:
+            self.pending.append((stamp, g))
+            self.pending.sort(key=lambda item: item[0])
+        else:
+            self.stick_g = g  # real time: the newest message wins
+
+    def _stick_at(self, t_ns: int, t_s: float) -> float:
+        """Stick command (g) for the sample at ``t_ns`` (run time ``t_s``)."""
+        if self.source == "script":
+            return float(self.script.value(t_s))
+        while self.pending and self.pending[0][0] <= t_ns:
+            self.stick_g = self.pending.pop(0)[1]
+        return self.stick_g
+
+    # -- publishing ----------------------------------------------------------------
+    def _publish(self, stamp: int, t_s: float, elapsed_s: float | None) -> None:
+        sample = self.blender.step(self._stick_at(stamp, t_s), elapsed_s=elapsed_s)
+        self.last = sample
+        self.reference_pub.publish(joint_state(stamp, OUTPUT_NAMES, outputs_to_si(sample.command)))
+        parts = [sample.stick_g * G_MPS2, sample.lowpassed_g * G_MPS2, sample.washedout_g * G_MPS2]
+        self.blend_pub.publish(joint_state(stamp, topics.BLEND_NAMES, parts))
+        self.published += 1
+
+    def _on_tick(self, msg: Header) -> None:
+        k = sample_index(stamp_ns(msg.stamp), self.period_ns)
+        # Ticks are reliable; a repeat (transient_local re-delivery) is ignored, and the
+        # filter is stepped through every sample in order so it stays on the grid.
+        for j in range(self.last_k + 1, k + 1):
+            self._publish(j * self.period_ns, j * self.period_s, None)
+        self.last_k = max(self.last_k, k)
+
+    def _on_run_start(self, msg: Header) -> None:
+        if self.run_start_ns is None:
+            self.run_start_ns = stamp_ns(msg.stamp)
+
+    def _on_timer(self) -> None:
+        if self.run_start_ns is None:
+            return
+        now = self.now_ns()
+        elapsed = None if self.last_sample_ns is None else max(0.0, (now - self.last_sample_ns) * 1e-9)
+        self.last_sample_ns = now
+        self._publish(now, max(0.0, (now - self.run_start_ns) * 1e-9), elapsed)
+
+    def diagnostic_status(self) -> tuple[bytes, str, dict[str, object]]:
+        """Messages in and out, and the current split."""
+        values: dict[str, object] = {
+            "source": self.source,
+            "k10": self.blender.k10_per_s,
+            "received": self.received,
+            "rejected": self.rejected,
+            "published": self.published,
+        }
+        if self.last is not None:
+            values.update(
+                stick_g=self.last.stick_g, lowpassed_g=self.last.lowpassed_g, washedout_g=self.last.washedout_g
+            )
+        if self.rejected:
+            return DiagnosticStatus.WARN, f"blending; {self.rejected} stick message(s) rejected", values
+        return DiagnosticStatus.OK, "blending", values
+
+
+def main(args: list[str] | None = None) -> int:
+    """Console script ``stick_node``."""
+    return run_node(StickNode, "stick_node", args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

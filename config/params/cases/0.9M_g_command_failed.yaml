@@ -1,0 +1,52 @@
+# 0.9M_g_command_failed: Eslinger (1984) Table 5-2 (figures 5-1..5-7).
+# Generated from config/cases/0.9M.yaml by `afti-fcs params`; do not edit by hand.
+# Thesis comparison: lockstep, no surface limits, the table's command and design parameters.
+# Fly it: <node> --ros-args --params-file <this file>, for each of the four nodes.
+plant_node:
+  ros__parameters:
+    use_sim_time: true
+    mode: lockstep
+    sampling_time_s: 0.02
+    flight_condition: 0.9M
+    maneuver: g_command
+    initial_model: failed
+    duration_s: 6.0
+    limits: false
+    actuator_order: second
+    command_timeout_s: 0.2
+    timeout_action: neutral
+controller_node:
+  ros__parameters:
+    use_sim_time: true
+    mode: lockstep
+    sampling_time_s: 0.02
+    flight_condition: 0.9M
+    maneuver: g_command
+    initial_model: failed
+    healthy:
+      alpha_bar: 1.0
+      epsilon: 1.0
+      sigma: [2.0, 0.1, 2.35, 1.0, 2.3, 1.0]
+    failed:
+      alpha_bar: 1.0
+      epsilon: 1.0
+      sigma: [2.0, 0.1, 2.35, 1.0, 2.3, 1.0]
+    reconfigure: true
+    detection_delay_s: 0.0
+    integrator_policy: keep
+command_node:
+  ros__parameters:
+    use_sim_time: true
+    mode: lockstep
+    sampling_time_s: 0.02
+    flight_condition: 0.9M
+    maneuver: g_command
+    segments:
+      maneuvers: [g_command]
+failure_injector_node:
+  ros__parameters:
+    use_sim_time: true
+    mode: lockstep
+    sampling_time_s: 0.02
+    failure_type: right_tail_floating
+    failure_time_s: -1.0

@@ -1,0 +1,51 @@
+# Failure-reconfiguration demo (lockstep): 0.9M/20,000 ft, 9 g command (Table 5-1), surface
+# limits on (Table 3-1). The right horizontal tail floats free at t = 2 s; the controller swaps to
+# the failed-model gains (Table 5-2) after a 0.1 s detection delay. `afti-fcs demo` flies it.
+plant_node:
+  ros__parameters:
+    use_sim_time: true
+    mode: lockstep
+    sampling_time_s: 0.02
+    flight_condition: 0.9M
+    maneuver: g_command
+    initial_model: healthy
+    duration_s: 6.0
+    limits: true
+    actuator_order: second
+    command_timeout_s: 0.2
+    timeout_action: neutral
+controller_node:
+  ros__parameters:
+    use_sim_time: true
+    mode: lockstep
+    sampling_time_s: 0.02
+    flight_condition: 0.9M
+    maneuver: g_command
+    initial_model: healthy
+    healthy:
+      alpha_bar: 1.0
+      epsilon: 1.0
+      sigma: [2.0, 0.1, 2.35, 1.0, 2.3, 1.0]
+    failed:
+      alpha_bar: 1.0
+      epsilon: 1.0
+      sigma: [2.0, 0.1, 2.35, 1.0, 2.3, 1.0]
+    reconfigure: true
+    detection_delay_s: 0.1
+    integrator_policy: keep
+command_node:
+  ros__parameters:
+    use_sim_time: true
+    mode: lockstep
+    sampling_time_s: 0.02
+    flight_condition: 0.9M
+    maneuver: g_command
+    segments:
+      maneuvers: [g_command]
+failure_injector_node:
+  ros__parameters:
+    use_sim_time: true
+    mode: lockstep
+    sampling_time_s: 0.02
+    failure_type: right_tail_floating
+    failure_time_s: 2.0

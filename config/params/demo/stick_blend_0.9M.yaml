@@ -1,0 +1,71 @@
+# Blended-stick demo (lockstep): Race's (1978) blending applied to the AFTI/F-16 at 0.9M/20,000 ft.
+# stick_node runs instead of command_node: a 0.7 g stick step at t = 1 s (0.2 s ramp) is split by
+# K10 = 1/s into a washed-out direct-lift command (A_np, q = 0) and a low-passed g command
+# (A_np, q = 32.2/U A_np), so A_np answers at once and q builds up with time constant 1/K10 = 1 s.
+# Surface limits on (Table 3-1); 0.7 g keeps the flaperons inside +-20 deg during the direct lift.
+# Healthy as written; the failed tail: failure_injector_node -p failure_time_s:=0.5 (the right tail
+# floats free 0.5 s before the stick step, gains swap 0.1 s later).
+# Fly it (plant waits for stick_node instead of command_node):
+#   plant_node --ros-args --params-file <this> -p "wait_for_nodes:=[controller_node, stick_node, failure_injector_node]"
+#   controller_node / stick_node / failure_injector_node --ros-args --params-file <this>
+#
+# Controller design: Tables 5-5/5-6 (0.9M longitudinal translation), not the g command's Tables
+# 5-1/5-2. The designs differ only in sigma_2, the A_np weight of Sigma: 2.0 here, 0.1 for the
+# g command. The blended command asks A_np to follow the stick with q = 0 first (direct lift);
+# with sigma_2 = 0.1 the A_np loop is too slow for that: the batch simulator gives A_np 0.22 g at
+# 0.5 s after a 1 g blended step (the g command's own response, no direct lift), against 0.82 g
+# with sigma_2 = 2.0. Both designs track the steady pull-up the blend ends in (integral action).
+plant_node:
+  ros__parameters:
+    use_sim_time: true
+    mode: lockstep
+    sampling_time_s: 0.02
+    flight_condition: 0.9M
+    maneuver: longitudinal_translation
+    initial_model: healthy
+    duration_s: 8.0
+    limits: true
+    actuator_order: second
+    command_timeout_s: 0.2
+    timeout_action: neutral
+    wait_for_nodes: [controller_node, stick_node, failure_injector_node]
+controller_node:
+  ros__parameters:
+    use_sim_time: true
+    mode: lockstep
+    sampling_time_s: 0.02
+    flight_condition: 0.9M
+    maneuver: longitudinal_translation
+    initial_model: healthy
+    healthy:
+      alpha_bar: 1.0
+      epsilon: 1.0
+      sigma: [2.0, 2.0, 2.35, 1.0, 2.3, 1.0]
+    failed:
+      alpha_bar: 1.0
+      epsilon: 1.0
+      sigma: [2.0, 2.0, 2.35, 1.0, 2.3, 1.0]
+    reconfigure: true
+    detection_delay_s: 0.1
+    integrator_policy: keep
+stick_node:
+  ros__parameters:
+    use_sim_time: true
+    mode: lockstep
+    sampling_time_s: 0.02
+    flight_condition: 0.9M
+    k10: 1.0
+    stick_source: script
+    stick_gradient_g: 1.0
+    stick_axis: 0
+    script:
+      step_g: 0.7
+      step_time_s: 1.0
+      ramp_time_s: 0.2
+failure_injector_node:
+  ros__parameters:
+    use_sim_time: true
+    mode: lockstep
+    sampling_time_s: 0.02
+    failure_type: right_tail_floating
+    failure_time_s: -1.0
