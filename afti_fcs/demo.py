@@ -21,6 +21,7 @@ from afti_fcs.core.cases import load_case
 from afti_fcs.core.controller import IntegratorPolicy
 from afti_fcs.core.data_files import config_dir, load_yaml
 from afti_fcs.core.errors import AftiError
+from afti_fcs.core.indices import State
 from afti_fcs.core.runs import simulate_case
 from afti_fcs.core.simulation import SimulationOptions
 from afti_fcs.launcher import CONTROL_NODES, LaunchError, NodeExit, NodeGraph, NodeSpec
@@ -246,10 +247,28 @@ def run_demo(out: Path, *, realtime: bool = False, echo=print) -> int:
         summary += ["## Integrator policy at the gain swap", "", table]
         echo(table.rstrip())
     summary += ["## Figures", "", *[f"- `{p}`" for p in figures], ""]
+    status = 0
+    for run in ros_runs:
+        if diverged(run):
+            latency = run.timing.get("latency_s", np.array([np.nan]))
+            note = (
+                f"{run.label}: the loop went unstable (sensor-to-command latency median "
+                f"{np.nanmedian(latency) * 1e3:.1f} ms, p99 {np.nanpercentile(latency, 99) * 1e3:.1f} ms; "
+                "this design tolerates the delay `afti-fcs design` prints, see README 'Time')"
+            )
+            summary += ["## Warning", "", note, ""]
+            echo(f"afti-fcs: warning: {note}")
+            status = 1
     summary_path = out / "summary.md"
     summary_path.write_text("\n".join(summary), encoding="utf-8")
     echo(f"summary: {summary_path}")
-    return 0
+    return status
+
+
+def diverged(run) -> bool:
+    """Whether a run left the linear model's range: non-finite, or |alpha| above 30 deg."""
+    x = run.result.x
+    return bool(not np.all(np.isfinite(x)) or np.abs(x[:, State.ALPHA]).max() > np.radians(30.0))
 
 
 STICK_FAILURE_TIME_S = 0.5

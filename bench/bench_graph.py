@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from afti_fcs.core.data_files import config_dir
-from afti_fcs.demo import STOP_ORDER, check_exits, recorded_graph
+from afti_fcs.demo import STOP_ORDER, check_exits, diverged, recorded_graph
 from afti_fcs.nodes import topics
 from afti_fcs.recording.reader import load_run, open_recording
 
@@ -91,7 +91,7 @@ def realtime_run(executor: str, duration_s: float, work: Path) -> dict[str, obje
         "rtt_p50_ms": float(last.get("command_latency_median_s", "nan")) * 1e3,
         "rtt_p99_ms": float(last.get("command_latency_p99_s", "nan")) * 1e3,
         "cpu": {name: cpu.get(name, 0.0) / wall[name] * 100.0 for name in graph.processes},
-        "stable": bool(np.all(np.isfinite(run.result.x)) and np.abs(run.result.x[:, 2]).max() < np.radians(30)),
+        "stable": not diverged(run),
     }
 
 

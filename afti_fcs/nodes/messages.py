@@ -53,9 +53,9 @@ def joint_state(
     """A JointState used as a stamped, named vector (SI values)."""
     msg = JointState(header=header(stamp_ns_, frame_id))
     msg.name = list(names)
-    msg.position = [float(v) for v in position]
+    msg.position = np.asarray(position, dtype=float).tolist()
     if velocity is not None:
-        msg.velocity = [float(v) for v in velocity]
+        msg.velocity = np.asarray(velocity, dtype=float).tolist()
     return msg
 
 

@@ -65,7 +65,7 @@ class RecorderNode(Node):
             "flight_condition": declare(self, "flight_condition", "", "run description: flight condition"),
             "maneuver": declare(self, "maneuver", "", "run description: maneuver"),
             "case_id": declare(self, "case_id", "", "run description: case"),
-            "mode": declare(self, "mode", "", "run description: lockstep or real_time"),
+            "mode": declare(self, "mode", "", "run description: lockstep or realtime"),
             "failure_time_s": declare(self, "failure_time_s", -1.0, "run description: failure time (s; < 0: none)"),
             "detection_delay_s": declare(self, "detection_delay_s", 0.0, "run description: detection delay (s)"),
             "integrator_policy": declare(self, "integrator_policy", "", "run description: integrator policy"),

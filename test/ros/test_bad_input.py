@@ -404,9 +404,19 @@ def test_failure_injector_service_and_latched_event(domain, tmp_path, probes, pr
         _wait(future.done, 10.0, "the trigger response")
         return future.result()
 
-    first = call()
-    assert first.success, first.message
-    assert "right_tail_floating" in first.message
+    # wait_for_service sees the request reader; with Fast DDS the response path can still be
+    # matching, and the first response is then lost (a known discovery race). The injector
+    # answers a repeated request with "already injected": that still proves the first went in.
+    first = client.call_async(Trigger.Request())
+    deadline = time.monotonic() + 5.0
+    while not first.done() and time.monotonic() < deadline:
+        time.sleep(0.02)
+    if first.done():
+        assert first.result().success, first.result().message
+        assert "right_tail_floating" in first.result().message
+    else:
+        retry = call()
+        assert retry.success or "already injected" in retry.message, retry.message
 
     # A subscriber that joins after the event still gets it (transient_local, depth 1).
     late = probe.subscribe(topics.FAILURE, DiagnosticArray)
