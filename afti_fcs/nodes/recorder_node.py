@@ -188,7 +188,7 @@ class RecorderNode(Node):
                 if key in values:
                     out[f"{kind}.{key}"] = values[key]
         for values in self._status.get(topics.FAILURE.name, {}).values():
-            for key in ("surface", "type", "time_s", "source"):
+            for key in ("surface", "failure_type", "time_s", "source"):
                 if key in values:
                     out[f"failure.{key}"] = values[key]
             if "time_s" in values:
@@ -216,10 +216,10 @@ class RecorderNode(Node):
             super().destroy_node()
 
 
-def main(args: list[str] | None = None) -> None:
+def main(args: list[str] | None = None) -> int:
     """Console script ``recorder_node``."""
-    sys.exit(run_node(RecorderNode, "recorder_node", args))
+    return run_node(RecorderNode, "recorder_node", args)
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())
