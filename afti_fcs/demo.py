@@ -79,8 +79,9 @@ def recorded_graph(
         "failure_time_s": str(injector["failure_time_s"]),
         "detection_delay_s": str(controller["detection_delay_s"]),
         "integrator_policy": policy,
-        "description": label,
     }
+    if label:  # rcl cannot parse an empty "-p name:=" override
+        recorder["description"] = label
     nodes = [command_source if n == "command_node" else n for n in CONTROL_NODES[1:]]
     waits = "[" + ", ".join([*nodes, "recorder_node"]) + "]"
     specs = [

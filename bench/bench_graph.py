@@ -11,6 +11,8 @@ and the recorder, then from the recording and /proc:
 - CPU per node process (user + system time over the run's wall time).
 
 Then the lockstep real-time factor of a 10 s case (simulated s per wall s).
+The real-time scenario is the demo's (0.6M, right tail fails at 2 s, gain swap
+0.1 s later) with the g command as a doublet, so the aircraft returns to trim.
 
     .venv/bin/python bench/bench_graph.py                   # 10 min per executor, as issue 3 asks
     .venv/bin/python bench/bench_graph.py --duration 30     # a quick look
@@ -27,7 +29,9 @@ from pathlib import Path
 import numpy as np
 
 from afti_fcs.core.data_files import config_dir
+from afti_fcs.core.scenario import thesis_magnitude
 from afti_fcs.demo import STOP_ORDER, check_exits, diverged, recorded_graph
+from afti_fcs.launcher import CONTROL_NODES
 from afti_fcs.nodes import topics
 from afti_fcs.recording.reader import load_run, open_recording
 
@@ -44,7 +48,21 @@ def realtime_run(executor: str, duration_s: float, work: Path) -> dict[str, obje
     """One real-time run with ``executor`` on every node; return its figures."""
     params = config_dir() / "params" / "demo" / "g_command_failure_realtime.yaml"
     mcap = work / f"realtime_{executor}.mcap"
-    overrides = {"*": {"executor": executor}, "plant_node": {"duration_s": str(duration_s)}}
+    # The recorder stays on the SingleThreadedExecutor (raw subscriptions, see recorder_node).
+    overrides = {name: {"executor": executor} for name in CONTROL_NODES}
+    overrides["plant_node"]["duration_s"] = str(duration_s)
+    # A g-command doublet (1 s up, 1 s down): a pull-up held for minutes would pitch the linear
+    # model through hundreds of degrees, and a single pulse leaves theta offset, which the linear
+    # gravity terms then drive for minutes (the batch simulator does the same); the doublet returns to trim.
+    pull = thesis_magnitude("0.6M", "g_command")
+    overrides["command_node"].update(
+        {
+            "segments.maneuvers": "[g_command, g_command]",
+            "segments.start_times_s": "[0.0, 1.5]",
+            "segments.magnitudes": f"[{pull}, {-pull}]",
+            "segments.durations_s": "[1.0, 1.0]",
+        }
+    )
     graph = recorded_graph(params, mcap, work / f"logs_{executor}", overrides=overrides, label=executor)
     graph.start()
     cpu0 = {name: (time.monotonic(), 0.0) for name in graph.processes}

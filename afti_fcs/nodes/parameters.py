@@ -71,7 +71,10 @@ def declare(
         lo = -math.inf if low is None else low
         hi = math.inf if high is None else high
         if kind is int:
-            desc.integer_range = [IntegerRange(from_value=int(lo), to_value=int(hi), step=0)]
+            big = 2**62  # an IntegerRange needs finite ends
+            lo_i = int(lo) if math.isfinite(lo) else -big
+            hi_i = int(hi) if math.isfinite(hi) else big
+            desc.integer_range = [IntegerRange(from_value=lo_i, to_value=hi_i, step=0)]
         else:
             desc.floating_point_range = [FloatingPointRange(from_value=float(lo), to_value=float(hi), step=0.0)]
     if choices:

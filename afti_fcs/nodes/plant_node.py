@@ -61,9 +61,6 @@ from afti_fcs.nodes.parameters import declare, declare_case, declare_failure, de
 from afti_fcs.nodes.startup import run_node
 
 TIMEOUT_ACTIONS = ("hold", "neutral")
-ACK_EVERY = 100
-"""Lockstep: every this many samples, wait until every reliable reader acknowledged the plant's
-messages, so a slow recorder never falls a whole SAMPLE_QOS history (1000) behind."""
 TICK_NODES = ("command_node", "failure_injector_node", "stick_node")
 """Nodes driven by the lockstep tick rather than the measurement."""
 HELD = "held"
@@ -135,6 +132,14 @@ class PlantNode(AftiNode):
             "wait_for_nodes",
             ["controller_node", "command_node", "failure_injector_node"],
             "nodes that must be up (and matched) before t = 0",
+        )
+        self.ack_every = declare(
+            self,
+            "lockstep_ack_every",
+            0,
+            "lockstep: every this many samples wait until all readers acknowledged (0: never). Bounds how far "
+            "a slow recorder falls behind the 1000-sample history; each wait costs a Fast DDS heartbeat (~2.5 s)",
+            low=0,
         )
         self.use_injector = declare(
             self, "use_failure_injector", True, "lockstep: wait for the failure injector's status of every sample"
@@ -362,7 +367,7 @@ class PlantNode(AftiNode):
     # without a controller goes on in this loop instead of recursing sample by sample.
     def _publish_sample(self) -> list[tuple[int, dict]]:
         """Publish /clock, the measurement and the tick of sample k; return samples already complete."""
-        if self.k and self.k % ACK_EVERY == 0:
+        if self.ack_every and self.k and self.k % self.ack_every == 0:
             for pub in (self.measurement_pub, self.state_pub, self.surfaces_pub, self.tick_pub):
                 pub.wait_for_all_acked(Duration(seconds=5.0))
         stamp = self.k * self.period_ns

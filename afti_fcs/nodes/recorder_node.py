@@ -60,7 +60,15 @@ class RecorderNode(Node):
         flush_s = declare(self, "flush_period_s", 0.25, "close the open chunk this often (s)", low=0.01, high=10.0)
         self._depth = declare(self, "history_depth", 1000, "subscription history depth", low=1, high=100000)
         compression = declare(self, "compression", "none", "chunk compression", choices=("none", "zstd", "lz4"))
-        self.executor_name = declare(self, "executor", "single_threaded", "executor", choices=EXECUTORS)
+        # rclpy 7.1's EventsExecutor fails on raw subscriptions ("SystemError: null argument to
+        # internal routine"), which the recorder is made of: it runs on the SingleThreadedExecutor.
+        self.executor_name = declare(
+            self,
+            "executor",
+            "single_threaded",
+            "rclpy executor (the recorder needs raw subscriptions)",
+            choices=EXECUTORS[:1],
+        )
         self._description = {
             "flight_condition": declare(self, "flight_condition", "", "run description: flight condition"),
             "maneuver": declare(self, "maneuver", "", "run description: maneuver"),

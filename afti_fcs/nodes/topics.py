@@ -19,8 +19,8 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 # transient_local so a message published before a late reader matched
 # (discovery is asynchronous) still reaches it. The history (20 s at 50 Hz)
 # also bounds how far a slow reader (the recorder) may fall behind before
-# KEEP_LAST overwrites what it has not acknowledged; the lockstep plant waits
-# for acknowledgements well within it (plant_node ACK_EVERY).
+# KEEP_LAST overwrites what it has not acknowledged; the recorder keeps up with
+# lockstep in practice, and plant_node's lockstep_ack_every can enforce it.
 SAMPLE_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST,
     depth=1000,
