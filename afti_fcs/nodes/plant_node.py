@@ -175,7 +175,7 @@ class PlantNode(AftiNode):
         self.late_samples = 0  # real time: sampling callbacks that came more than half a period late
         self.k = 0
 
-        self.clock_pub = self.create_publisher(Clock, "/clock", 10)
+        self.clock_pub = self.create_publisher(Clock, "/clock", topics.CLOCK_QOS)
         self.measurement_pub = self.create_publisher(JointState, topics.MEASUREMENT.name, topics.MEASUREMENT.qos)
         self.state_pub = self.create_publisher(JointState, topics.STATE.name, topics.STATE.qos)
         self.surfaces_pub = self.create_publisher(JointState, topics.SURFACES.name, topics.SURFACES.qos)

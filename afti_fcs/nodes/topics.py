@@ -44,6 +44,10 @@ EVENTS_QOS = QoSProfile(
     durability=DurabilityPolicy.TRANSIENT_LOCAL,
 )
 
+# /clock as the plant publishes it: every tick, kept for a recorder that subscribes once it
+# sees the publisher (rclpy's sim-time subscription, best effort, matches it too).
+CLOCK_QOS = SAMPLE_QOS
+
 # Diagnostics are periodic status: newest matters, volatile like diagnostic_updater.
 DIAGNOSTICS_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST,
@@ -119,8 +123,9 @@ TIMING = Topic(
     "stamp to command publish), overrun (1 if period > 1.5 T)",
 )  # fmt: skip
 GAINS = Topic(
-    "/afti/controller/gains", DIAGNOSTIC_ARRAY, LATCHED_QOS, "controller_node",
-    "the active gain set (latched): model, case, K0, K1 (JSON), design parameters, effective sample",
+    "/afti/controller/gains", DIAGNOSTIC_ARRAY, EVENTS_QOS, "controller_node",
+    "each gain set when it becomes active (latched history: a late joiner gets every set, the last is "
+    "the active one): model, case, K0, K1 (JSON), design parameters, effective sample",
 )  # fmt: skip
 FAILURE = Topic(
     "/afti/failure", DIAGNOSTIC_ARRAY, LATCHED_QOS, "failure_injector_node",
