@@ -46,6 +46,12 @@ def demo_params_file(realtime: bool) -> Path:
     return path
 
 
+def scenario_parameters(params_file: Path) -> tuple[dict, dict, dict]:
+    """The plant's, controller's and failure injector's ``ros__parameters`` in ``params_file``."""
+    params = load_yaml(params_file)
+    return tuple(params[node]["ros__parameters"] for node in ("plant_node", "controller_node", "failure_injector_node"))
+
+
 def recorded_graph(
     params_file: Path,
     mcap: Path,
@@ -61,10 +67,7 @@ def recorded_graph(
     ``command_source`` is ``command_node`` or ``stick_node`` (Race's blended stick).
     """
     overrides = overrides or {}
-    params = load_yaml(params_file)
-    flown = params["plant_node"]["ros__parameters"]
-    controller = params["controller_node"]["ros__parameters"]
-    injector = params["failure_injector_node"]["ros__parameters"]
+    flown, controller, injector = scenario_parameters(params_file)
 
     def node_overrides(name: str, base: dict[str, str] | None = None) -> dict[str, str]:
         return {**(base or {}), **overrides.get("*", {}), **overrides.get(name, {})}
@@ -145,10 +148,7 @@ def batch_reference(params_file: Path, path: Path, policy: str) -> Path:
     """Fly the batch simulator on the scenario of ``params_file``; write it as an afti MCAP."""
     from afti_fcs.recording.batch import write_batch_mcap
 
-    params = load_yaml(params_file)
-    plant = params["plant_node"]["ros__parameters"]
-    controller = params["controller_node"]["ros__parameters"]
-    injector = params["failure_injector_node"]["ros__parameters"]
+    plant, controller, injector = scenario_parameters(params_file)
     case = load_case(plant["flight_condition"], plant["maneuver"], plant["initial_model"])
     failure = float(injector["failure_time_s"])
     options = SimulationOptions(

@@ -159,6 +159,12 @@ class ReconfigurableController:
         """The gains in use."""
         return self.law.gains
 
+    def retarget(self, failed_gains: PorterGains | None, failed_surface: Surface) -> None:
+        """Reconfigure, when due, to ``failed_gains`` for ``failed_surface`` instead (z and schedule kept)."""
+        self.failed_gains = failed_gains
+        self.failed_surface = failed_surface
+        self._mix = {k: mixing_matrix(k, failed_surface) for k in ModelKind}
+
     def schedule_reconfiguration(self, time_s: float) -> None:
         """Swap gains at the first sample at or after ``time_s`` (no-op without failed gains)."""
         if self.failed_gains is None or self.active is ModelKind.FAILED:

@@ -238,7 +238,7 @@ class ControllerNode(AftiNode):
             # The failed-model gains were designed for another surface: design for this one now.
             try:
                 self.failure = mode
-                self.law = _retarget(self.law, self._design(ModelKind.FAILED, mode), mode)
+                self.law.retarget(self._design(ModelKind.FAILED, mode), mode.surface)
             except AftiError as exc:
                 self.get_logger().error(f"no gains for {mode.name}: {exc}; keeping the current gains")
                 self.law.failed_gains = None
@@ -309,15 +309,6 @@ class ControllerNode(AftiNode):
         if self.mode is Mode.LOCKSTEP:
             values["waiting_for"] = ",".join(self.join.waiting_for())
         return level, f"{self.law.active.value} gains", values
-
-
-def _retarget(law: ReconfigurableController, failed_gains: PorterGains, mode: FailureMode) -> ReconfigurableController:
-    """The same controller (gains, z, schedule) set to reconfigure for another failed surface."""
-    new = ReconfigurableController(
-        law.gains, start=law.active, failed_gains=failed_gains, failed_surface=mode.surface, policy=law.policy
-    )
-    new.law.z = law.law.z
-    return new
 
 
 def main(args: list[str] | None = None) -> int:

@@ -64,8 +64,6 @@ def declare(
         Wrong type, out of range, not one of ``choices``, or required and missing.
     """
     kind = value_type or type(default)
-    if kind not in _TYPES and default is not None:
-        kind = type(default)
     desc = ParameterDescriptor(name=name, description=description, read_only=read_only)
     if low is not None or high is not None:
         lo = -math.inf if low is None else low

@@ -294,8 +294,7 @@ class PlantNode(AftiNode):
             self.pending_failure = (mode, 0.0)
 
     # -- failure ------------------------------------------------------------------
-    def _apply_failure(self, mode: FailureMode, t_s: float) -> None:
-        self.plant.set_failed(self.plant.failed | {mode.surface})
+    def _failure_applied(self, mode: FailureMode, t_s: float) -> None:
         self.failure_time_s = t_s
         self.publish_event(
             "failure_applied",
@@ -312,9 +311,9 @@ class PlantNode(AftiNode):
             mode, t_f = pending
             t_f = max(t_f, t0)  # a late-notified failure happens now
             self.pending_failure = None
-            self.x = self.stepper.advance(self.x, self.command, t0, t_f)
-            self._apply_failure(mode, t_f)
-            self.x = self.stepper.advance(self.x, self.command, t_f, t1)
+            failed = self.plant.failed | {mode.surface}
+            self.x = self.stepper.advance_across_failure(self.x, self.command, t0, t1, t_f, failed)
+            self._failure_applied(mode, t_f)
         else:
             self.x = self.stepper.advance(self.x, self.command, t0, t1)
         if not np.all(np.isfinite(self.x)):

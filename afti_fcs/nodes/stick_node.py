@@ -102,7 +102,6 @@ class StickNode(AftiNode):
         self.published = 0
         self.last_k = -1
         self.last: BlendedSample | None = None
-        self.run_start_ns: int | None = None
         self.last_sample_ns: int | None = None
 
         self.reference_pub = self.create_publisher(JointState, topics.REFERENCE.name, topics.REFERENCE.qos)
@@ -112,7 +111,6 @@ class StickNode(AftiNode):
         if self.mode is Mode.LOCKSTEP:
             self.create_subscription(Header, topics.TICK.name, self._on_tick, topics.TICK.qos)
         else:
-            self.create_subscription(Header, topics.RUN_START.name, self._on_run_start, topics.RUN_START.qos)
             self.create_timer(self.period_s, self._on_timer)
         where = (
             f"{topics.STICK.name} axis {self.axis} x {self.gradient_g} g"
@@ -174,17 +172,13 @@ class StickNode(AftiNode):
             self._publish(j * self.period_ns, j * self.period_s, None)
         self.last_k = max(self.last_k, k)
 
-    def _on_run_start(self, msg: Header) -> None:
-        if self.run_start_ns is None:
-            self.run_start_ns = stamp_ns(msg.stamp)
-
     def _on_timer(self) -> None:
         if self.run_start_ns is None:
             return
         now = self.now_ns()
         elapsed = None if self.last_sample_ns is None else max(0.0, (now - self.last_sample_ns) * 1e-9)
         self.last_sample_ns = now
-        self._publish(now, max(0.0, (now - self.run_start_ns) * 1e-9), elapsed)
+        self._publish(now, max(0.0, self.run_time_s(now)), elapsed)
 
     def diagnostic_status(self) -> tuple[bytes, str, dict[str, object]]:
         """Messages in and out, and the current split."""

@@ -40,6 +40,7 @@ from afti_fcs.core.units import (
     surfaces_from_si,
 )
 from afti_fcs.nodes import topics
+from afti_fcs.nodes.messages import stamp_ns
 from afti_fcs.recording.writer import RUN_METADATA
 
 MCAP_MAGIC = b"\x89MCAP0\r\n"
@@ -328,8 +329,7 @@ def _float(text: str | None) -> float | None:
 
 
 def _stamp_ns(msg) -> int:
-    stamp = msg.stamp if hasattr(msg, "stamp") else msg.header.stamp  # Header itself, or a stamped message
-    return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
+    return stamp_ns(msg.stamp if hasattr(msg, "stamp") else msg.header.stamp)  # Header itself, or a stamped message
 
 
 def _vector(msg, names: tuple[str, ...], field_name: str = "position") -> np.ndarray:

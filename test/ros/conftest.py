@@ -7,7 +7,6 @@ Fast DDS segments left by killed processes are removed after each test.
 
 from __future__ import annotations
 
-import os
 import sys
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -22,6 +21,7 @@ from afti_fcs.launcher import CONTROL_NODES, NodeExit, NodeGraph, NodeSpec
 sys.path.insert(0, str(Path(__file__).parent))
 
 from collector import Collector  # noqa: E402
+from recording_support import ros_env as node_env  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 PARAMS = REPO / "config" / "params"
@@ -37,10 +37,7 @@ def domain() -> Iterator[int]:
 @pytest.fixture
 def ros_env(domain: int) -> dict[str, str]:
     """Environment for node processes: loopback discovery, this test's domain, no security."""
-    env = dict(os.environ)
-    env.update(ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST", PYTHONUNBUFFERED="1")
-    env.pop("ROS_SECURITY_ENABLE", None)
-    return env
+    return node_env(domain)
 
 
 @pytest.fixture(autouse=True)
