@@ -10,6 +10,7 @@ import argparse
 import csv
 import json
 import math
+import signal
 import sys
 from dataclasses import replace
 from pathlib import Path
@@ -201,6 +202,9 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``afti-fcs`` console script."""
     args = build_parser().parse_args(argv)
+    # SIGTERM like Ctrl-C, so the demo's finally blocks stop its node processes (each in a
+    # session of its own: neither signal reaches them directly) and the recorder finishes its file.
+    previous = signal.signal(signal.SIGTERM, signal.default_int_handler)
     try:
         return args.func(args)
     except AftiError as exc:
@@ -209,6 +213,11 @@ def main(argv: list[str] | None = None) -> int:
     except OSError as exc:
         print(f"afti-fcs: error: {exc.filename or ''}: {exc.strerror}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt as exc:
+        print(f"afti-fcs: interrupted{f' ({exc})' if str(exc) else ''}", file=sys.stderr)
+        return 130
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

@@ -11,6 +11,7 @@ the same order.
 
 from __future__ import annotations
 
+import threading
 import time
 from collections.abc import Sequence
 from pathlib import Path
@@ -20,6 +21,7 @@ import yaml
 from afti_fcs.core.errors import AftiError
 from afti_fcs.nodes import topics
 from afti_fcs.recording.reader import Recording, message_class, open_recording
+from afti_fcs.stop_signals import stop_on_signals
 
 _KNOWN = {t.name: t for t in topics.AFTI_TOPICS}
 
@@ -107,6 +109,7 @@ def play(
     """
     import rclpy
     from rclpy.node import Node
+    from rclpy.signals import SignalHandlerOptions
 
     if not rate > 0.0:
         raise PlaybackError(f"--rate must be > 0, found {rate!r}")
@@ -115,35 +118,48 @@ def play(
     if not rec.finished:
         log(f"afti-fcs: warning: {rec.path} was not finished ({rec.note}); playing what was read")
     messages = [m for m in rec.messages if m.topic in chosen]
-    context = rclpy.Context()
-    rclpy.init(args=args, context=context)
-    node = Node("afti_player", context=context)
-    try:
-        pubs = {}
-        for name in sorted(chosen):
-            type_name, metadata = rec.channels.get(name, ("", {}))
-            type_name = type_name or next(m.type_name for m in messages if m.topic == name)
-            depth = min(max(sum(1 for m in messages if m.topic == name), 1), 100000)
-            pubs[name] = node.create_publisher(message_class(type_name), name, _qos(name, metadata, depth))
-        if wait_for_subscribers > 0:
-            deadline = time.monotonic() + wait_timeout_s
-            while any(p.get_subscription_count() < wait_for_subscribers for p in pubs.values()):
-                if time.monotonic() > deadline:
-                    slow = [n for n, p in pubs.items() if p.get_subscription_count() < wait_for_subscribers]
-                    raise PlaybackError(f"no subscriber matched within {wait_timeout_s} s on {', '.join(slow)}")
-                time.sleep(0.01)
-        start = time.monotonic()
-        t0 = messages[0].log_time_ns if messages else 0
-        for m in messages:
-            due = start + (m.log_time_ns - t0) / 1e9 / rate
-            delay = due - time.monotonic()
-            if delay > 0:
-                time.sleep(delay)
-            pubs[m.topic].publish(m.data)
-        for p in pubs.values():
-            p.wait_for_all_acked(rclpy.duration.Duration(seconds=wait_timeout_s))
-        log(f"played {len(messages)} messages on {len(pubs)} topics from {rec.path}")
-        return len(messages)
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown(context=context)
+    with stop_on_signals() as stop:
+        context = rclpy.Context()
+        rclpy.init(args=args, context=context, signal_handler_options=SignalHandlerOptions.NO)
+        node = Node("afti_player", context=context)
+        try:
+            pubs = {}
+            for name in sorted(chosen):
+                type_name, metadata = rec.channels.get(name, ("", {}))
+                type_name = type_name or next(m.type_name for m in messages if m.topic == name)
+                depth = min(max(sum(1 for m in messages if m.topic == name), 1), 100000)
+                pubs[name] = node.create_publisher(message_class(type_name), name, _qos(name, metadata, depth))
+            _wait_for_subscribers(pubs, wait_for_subscribers, wait_timeout_s, stop)
+            played = _publish_on_time(pubs, messages, rate, stop)
+            for pub in pubs.values() if not stop.is_set() else ():
+                pub.wait_for_all_acked(rclpy.duration.Duration(seconds=wait_timeout_s))
+        finally:
+            node.destroy_node()
+            rclpy.try_shutdown(context=context)
+    if stop.is_set():
+        # Raised here, after the clean-up, not wherever the signal happened to land.
+        raise KeyboardInterrupt(f"played {played} of {len(messages)} messages")
+    log(f"played {played} messages on {len(pubs)} topics from {rec.path}")
+    return played
+
+
+def _wait_for_subscribers(pubs: dict, count: int, timeout_s: float, stop: threading.Event) -> None:
+    """Until every publisher has ``count`` subscriptions (or ``stop`` is set)."""
+    deadline = time.monotonic() + timeout_s
+    while any(p.get_subscription_count() < count for p in pubs.values()) and not stop.is_set():
+        if time.monotonic() > deadline:
+            slow = [n for n, p in pubs.items() if p.get_subscription_count() < count]
+            raise PlaybackError(f"no subscriber matched within {timeout_s} s on {', '.join(slow)}")
+        stop.wait(0.01)
+
+
+def _publish_on_time(pubs: dict, messages: list, rate: float, stop: threading.Event) -> int:
+    """Publish message i at start + (log_time_i - log_time_0) / rate; the number published before ``stop``."""
+    start = time.monotonic()
+    t0 = messages[0].log_time_ns if messages else 0
+    for i, m in enumerate(messages):
+        delay = start + (m.log_time_ns - t0) / 1e9 / rate - time.monotonic()
+        if stop.wait(max(delay, 0.0)):
+            return i
+        pubs[m.topic].publish(m.data)
+    return len(messages)

@@ -1,15 +1,23 @@
 """Start, spin and stop an afti_fcs node the same way for every console script.
 
 ``run_node`` follows ros2/demos' Jazzy ``main()``: init, spin until Ctrl-C or
-SIGTERM (rclpy turns both into a shutdown), destroy, try_shutdown. Start-up
-errors (bad params, unknown case, security requested) print one line naming
-the problem and exit with status 2; nothing is left half-running.
+SIGTERM, destroy, try_shutdown. Start-up errors (bad params, unknown case,
+security requested) print one line naming the problem and exit with status 2;
+nothing is left half-running.
+
+SIGINT and SIGTERM only set a flag (afti_fcs/stop_signals.py) that the spin
+loop checks between ``spin_once`` calls; the loop then leaves and the context
+is shut down here. rclpy's own handlers shut the context down from another
+thread, which races with the executor building its next wait set ("failed to
+initialize wait set: the given context is not valid", ros2/ros2cli#854,
+ros-visualization/rqt#357): seen here as a node exiting 1 with a traceback
+after a clean run. The Jazzy EventsExecutor needs the same loop anyway: its
+spin() ignores both signals.
 """
 
 from __future__ import annotations
 
 import os
-import signal
 import sys
 import threading
 from collections.abc import Callable
@@ -17,9 +25,10 @@ from collections.abc import Callable
 import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
-from rclpy.signals import uninstall_signal_handlers
+from rclpy.signals import SignalHandlerOptions
 
 from afti_fcs.core.errors import AftiError
+from afti_fcs.stop_signals import stop_on_signals
 
 EXECUTORS = ("single_threaded", "events")
 """Values of every node's ``executor`` parameter."""
@@ -67,19 +76,14 @@ def executor_parameter(node_name: str) -> str:
     return name if name in EXECUTORS else EXECUTORS[0]  # the node's own declaration reports a bad value
 
 
-def _spin(executor, context) -> None:
-    if isinstance(executor, SingleThreadedExecutor):
-        executor.spin()
-        return
-    # The Jazzy EventsExecutor's spin() ignores SIGINT/SIGTERM, and rclpy's handler raising
-    # KeyboardInterrupt inside one of its C++ callbacks aborts the process. So: our own
-    # handlers set a flag, and spin_once in a loop checks it every 0.1 s.
-    stop = threading.Event()
-    uninstall_signal_handlers()
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(sig, lambda *_: stop.set())
+SPIN_POLL_S = 0.1
+"""Longest wait of one spin_once: how soon a node notices SIGINT/SIGTERM (s)."""
+
+
+def _spin(executor, context, stop: threading.Event) -> None:
+    """Serve callbacks until a signal sets ``stop`` or the node shuts the context down."""
     while context.ok() and not stop.is_set():
-        executor.spin_once(timeout_sec=0.1)
+        executor.spin_once(timeout_sec=SPIN_POLL_S)
 
 
 def run_node(factory: Callable[[], Node], program: str, args: list[str] | None = None) -> int:
@@ -92,22 +96,23 @@ def run_node(factory: Callable[[], Node], program: str, args: list[str] | None =
     except AftiError as exc:
         print(f"{program}: error: {exc}", file=sys.stderr)
         return 2
-    rclpy.init(args=args)
-    node = None
-    status = 0
-    try:
-        executor = make_executor(executor_parameter(program))
-        node = factory()
-        executor.add_node(node)
-        _spin(executor, node.context)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except AftiError as exc:
-        print(f"{program}: error: {exc}", file=sys.stderr)
-        status = 2
-    finally:
-        if node is not None:
-            status = max(status, getattr(node, "exit_status", 0))
-            node.destroy_node()
-        rclpy.try_shutdown()
+    with stop_on_signals() as stop:
+        rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+        node = None
+        status = 0
+        try:
+            executor = make_executor(executor_parameter(program))
+            node = factory()
+            executor.add_node(node)
+            _spin(executor, node.context, stop)
+        except ExternalShutdownException:
+            pass
+        except AftiError as exc:
+            print(f"{program}: error: {exc}", file=sys.stderr)
+            status = 2
+        finally:
+            if node is not None:
+                status = max(status, getattr(node, "exit_status", 0))
+                node.destroy_node()
+            rclpy.try_shutdown()
     return status

@@ -58,6 +58,12 @@ class GraphRun:
         """The exit of node ``name``."""
         return next(e for e in self.exits if e.name == name)
 
+    def assert_clean(self) -> None:
+        """The plant finished and no node failed; else name each culprit with its exit and log tail."""
+        culprits = [e for e in self.exits if e.failed or (e.name == "plant_node" and self.plant_returncode != 0)]
+        report = "\n".join(f"{e.name} exited {e.returncode}; its log ends:\n{e.tail(20)}" for e in culprits)
+        assert self.plant_returncode == 0 and not culprits, f"plant_node returned {self.plant_returncode}\n{report}"
+
 
 def fly(
     params_file: Path,

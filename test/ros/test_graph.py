@@ -93,8 +93,7 @@ def _batch(run_id: str):
 @pytest.mark.parametrize("run_id", list(LOCKSTEP_RUNS))
 def test_lockstep_graph_reproduces_the_batch_simulator(lockstep_runs, run_id):
     run = lockstep_runs[run_id]
-    assert run.plant_returncode == 0, [(e.name, e.returncode, e.tail()) for e in run.exits]
-    assert not any(e.failed for e in run.exits), [(e.name, e.returncode, e.tail()) for e in run.exits]
+    run.assert_clean()
     batch = _batch(run_id)
     n = len(batch.t_s)
     col = run.collector
@@ -155,7 +154,7 @@ def test_realtime_graph_flies_at_50_hz_and_survives_the_failure(domain, ros_env,
     run = fly(params, domain, ros_env, tmp_path, timeout_s=60.0)
     col = run.collector
     col.close()
-    assert run.plant_returncode == 0, [(e.name, e.returncode, e.tail()) for e in run.exits]
+    run.assert_clean()
     stamps, timing = col.vectors(topics.TIMING.name)
     events = {m.status[0].message: status_values(m) for m in col.messages[topics.EVENTS.name]}
     run_s = float(events["run_complete"]["time_s"]) - float(events["run_start"]["time_s"])

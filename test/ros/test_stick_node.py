@@ -100,15 +100,10 @@ def _outputs(run) -> tuple[np.ndarray, np.ndarray]:
     return stamps * 1e-9, np.array([outputs_from_si(v[: len(OUTPUT_NAMES)]) for v in m_si])
 
 
-def _check_exits(run) -> None:
-    assert run.plant_returncode == 0, [(e.name, e.returncode, e.tail(20)) for e in run.exits]
-    assert not any(e.failed for e in run.exits), [(e.name, e.returncode, e.tail(20)) for e in run.exits]
-
-
 @pytest.mark.parametrize("run_id", list(RUNS))
 def test_reference_is_the_blended_stick(stick_runs, run_id):
     run = stick_runs[run_id]
-    _check_exits(run)
+    run.assert_clean()
     blend = _blend()
     stamps, v_si = run.collector.vectors(topics.REFERENCE.name)
     np.testing.assert_array_equal(stamps, np.arange(len(blend.t_s)) * T_NS)  # one per tick, in order
@@ -119,7 +114,7 @@ def test_reference_is_the_blended_stick(stick_runs, run_id):
 @pytest.mark.parametrize("run_id", list(RUNS))
 def test_graph_reproduces_the_batch_simulator(stick_runs, run_id):
     run = stick_runs[run_id]
-    _check_exits(run)
+    run.assert_clean()
     batch = _batch(RUNS[run_id])
     stamps, x_si = run.collector.vectors(topics.STATE.name)
     np.testing.assert_array_equal(stamps, np.arange(len(batch.t_s)) * T_NS)
@@ -134,7 +129,7 @@ def test_graph_reproduces_the_batch_simulator(stick_runs, run_id):
 @pytest.mark.parametrize("run_id", list(RUNS))
 def test_direct_lift_first_then_the_conventional_pull_up(stick_runs, run_id):
     run = stick_runs[run_id]
-    _check_exits(run)
+    run.assert_clean()
     t, y = _outputs(run)
     a_np, q = y[:, Output.A_NP], y[:, Output.Q]
     q_g_command = 32.2 / U_FPS * a_np  # Eq. 4-5: the pitch rate of a steady pull-up at a_np
@@ -151,7 +146,7 @@ def test_direct_lift_first_then_the_conventional_pull_up(stick_runs, run_id):
 @pytest.mark.parametrize("run_id", list(RUNS))
 def test_stable_healthy_and_with_the_failed_tail(stick_runs, run_id):
     run = stick_runs[run_id]
-    _check_exits(run)
+    run.assert_clean()
     stamps, x_si = run.collector.vectors(topics.STATE.name)
     x = np.array([states_from_si(r) for r in x_si])
     assert np.all(np.isfinite(x))
