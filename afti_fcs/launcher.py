@@ -77,6 +77,17 @@ class NodeExit:
         return "\n".join(text[-lines:])
 
 
+def _dump_stacks(proc: subprocess.Popen, wait_s: float = 1.0) -> None:
+    """Ask a hung node for its threads' Python stacks (into its log) before it is killed."""
+    from afti_fcs.nodes import STACK_DUMP_SIGNAL
+
+    proc.send_signal(STACK_DUMP_SIGNAL)
+    try:
+        proc.wait(wait_s)  # normally it stays hung; the dump is written meanwhile
+    except subprocess.TimeoutExpired:
+        pass
+
+
 class NodeGraph:
     """A set of node processes sharing one ROS domain on loopback.
 
@@ -151,6 +162,7 @@ class NodeGraph:
                     try:
                         proc.wait(grace_s / 2)
                     except subprocess.TimeoutExpired:
+                        _dump_stacks(proc)
                         proc.kill()
                         proc.wait()
         clean_orphaned_segments()

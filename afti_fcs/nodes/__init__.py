@@ -3,9 +3,18 @@
 Each node's matrices are tiny (at most 40 x 40): a multi-threaded BLAS only adds
 threads that spin between calls (a whole core per node with OpenBLAS). One BLAS
 thread per node process, set before numpy is first imported.
+
+SIGUSR1 makes a node write the Python stack of every thread to stderr (its log),
+even when it is stuck inside C++: the launcher sends it before it kills a node
+that did not stop, so the log says where it hung.
 """
 
+import faulthandler
 import os
+import signal
 
 for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
+
+STACK_DUMP_SIGNAL = signal.SIGUSR1
+faulthandler.register(STACK_DUMP_SIGNAL, all_threads=True)

@@ -65,8 +65,11 @@ class AftiNode(Node):
         self.create_wall_timer(1.0, self._publish_diagnostics)
         # t = 0 of the run: sim time 0 in lockstep; in real time the plant's /afti/run_start.
         self.run_start_ns: int | None = 0 if self.mode is Mode.LOCKSTEP else None
+        self.run_start_sub = None
         if follows_run_start and self.mode is Mode.REALTIME:
-            self.create_subscription(Header, topics.RUN_START.name, self._on_run_start_msg, topics.RUN_START.qos)
+            self.run_start_sub = self.create_subscription(
+                Header, topics.RUN_START.name, self._on_run_start_msg, topics.RUN_START.qos
+            )
 
     def _on_run_start_msg(self, msg: Header) -> None:
         if self.run_start_ns is None:

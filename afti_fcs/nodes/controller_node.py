@@ -114,16 +114,29 @@ class ControllerNode(AftiNode):
         self.failure_seen: FailureMode | None = None
         self._announce_gains(0, "start-up")
 
-        self.create_subscription(JointState, topics.MEASUREMENT.name, self._on_measurement, topics.MEASUREMENT.qos)
-        self.create_subscription(JointState, topics.REFERENCE.name, self._on_reference, topics.REFERENCE.qos)
-        self.create_subscription(DiagnosticArray, topics.FAILURE.name, self._on_failure_event, topics.FAILURE.qos)
+        measurement = self.create_subscription(
+            JointState, topics.MEASUREMENT.name, self._on_measurement, topics.MEASUREMENT.qos
+        )
+        reference = self.create_subscription(
+            JointState, topics.REFERENCE.name, self._on_reference, topics.REFERENCE.qos
+        )
+        failure = self.create_subscription(
+            DiagnosticArray, topics.FAILURE.name, self._on_failure_event, topics.FAILURE.qos
+        )
+        self.inputs = {topics.MEASUREMENT.name: measurement, topics.REFERENCE.name: reference}
+        if self.run_start_sub is not None:
+            self.inputs[topics.RUN_START.name] = self.run_start_sub
         streams = ["measurement", "reference"]
-        if self.mode is Mode.LOCKSTEP and self.use_injector:
+        if self.use_injector and self.mode is Mode.REALTIME:
+            self.inputs[topics.FAILURE.name] = failure
+        if self.use_injector and self.mode is Mode.LOCKSTEP:
             streams.append("failure_status")
-            self.create_subscription(
+            self.inputs[topics.FAILURE_STATUS.name] = self.create_subscription(
                 DiagnosticArray, topics.FAILURE_STATUS.name, self._on_failure_status, topics.FAILURE_STATUS.qos
             )
         self.join = SampleJoin(streams)
+        self.ready_pub = self.create_publisher(DiagnosticArray, topics.READY.name, topics.READY.qos)
+        self.ready_timer = self.create_wall_timer(0.02, self._announce_ready_when_matched)
         if self.mode is Mode.REALTIME:
             if self.trigger == "timer":
                 self.timer = self.create_timer(self.period_s, self._on_timer)
@@ -180,6 +193,22 @@ class ControllerNode(AftiNode):
         self.gains_pub.publish(diagnostic_array(effective_ns, "afti_fcs/gains", self.law.active.value, values))
 
     # -- inputs -------------------------------------------------------------
+    def _unmatched_inputs(self) -> list[str]:
+        return [name for name, sub in self.inputs.items() if sub.get_publisher_count() < 1]
+
+    def _announce_ready_when_matched(self) -> None:
+        """Once every input has a matched publisher, say so on /afti/ready (the plant waits for it).
+
+        Fast DDS discovers participants by a burst of announcements, then one every 3 s:
+        two processes that miss each other's burst match up to 3 s later. A failure event
+        published before that reached the controller 0.9 s late in a real-time test.
+        """
+        if self._unmatched_inputs():
+            return
+        self.ready_timer.cancel()
+        values = {"inputs": ", ".join(self.inputs)}
+        self.ready_pub.publish(diagnostic_array(self.now_ns(), self.get_name(), "inputs matched", values))
+
     def _reject(self, exc: MessageError, stamp: int) -> None:
         self.rejected += 1
         self.get_logger().warning(f"rejected: {exc}; keeping the last valid value", throttle_duration_sec=1.0)
@@ -308,6 +337,7 @@ class ControllerNode(AftiNode):
         }
         if self.mode is Mode.LOCKSTEP:
             values["waiting_for"] = ",".join(self.join.waiting_for())
+        values["unmatched_inputs"] = ",".join(self._unmatched_inputs())
         return level, f"{self.law.active.value} gains", values
 
 

@@ -196,6 +196,8 @@ class PlantNode(AftiNode):
         self.silent: set[str] = set()
         self.waiting_since = time.monotonic()
         self.startup_began = time.monotonic()
+        self.ready_nodes: set[str] = set()
+        self.create_subscription(DiagnosticArray, topics.READY.name, self._on_ready, topics.READY.qos)
         self.startup_timer = self.create_wall_timer(0.02, self._try_start)
         self.get_logger().info(
             f"{self.flight_condition} {self.maneuver} ({start.value}), {self.mode.value}, limits "
@@ -211,8 +213,11 @@ class PlantNode(AftiNode):
         need_meas = sum(n not in TICK_NODES for n in self.wait_for_nodes)
         if self.measurement_pub.get_subscription_count() < need_meas:
             missing.append(f"{topics.MEASUREMENT.name} subscribers")
-        if "controller_node" in self.wait_for_nodes and self.command_sub.get_publisher_count() < 1:
-            missing.append(f"{topics.ACTUATOR_COMMAND.name} publisher")
+        if "controller_node" in self.wait_for_nodes:
+            if self.command_sub.get_publisher_count() < 1:
+                missing.append(f"{topics.ACTUATOR_COMMAND.name} publisher")
+            if "controller_node" not in self.ready_nodes:
+                missing.append(f"controller_node's inputs matched ({topics.READY.name})")
         if self.mode is Mode.LOCKSTEP:
             need_tick = sum(n in TICK_NODES for n in self.wait_for_nodes)
             if self.tick_pub.get_subscription_count() < need_tick:
@@ -220,6 +225,9 @@ class PlantNode(AftiNode):
             if self.status_sub is not None and self.status_sub.get_publisher_count() < 1:
                 missing.append(f"{topics.FAILURE_STATUS.name} publisher")
         return missing
+
+    def _on_ready(self, msg: DiagnosticArray) -> None:
+        self.ready_nodes.update(status.name for status in msg.status)
 
     def _try_start(self) -> None:
         missing = self._missing()

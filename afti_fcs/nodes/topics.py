@@ -148,6 +148,11 @@ RUN_START = Topic(
     "/afti/run_start", HEADER, LATCHED_QOS, "plant_node",
     "latched: the instant of t = 0 of the run (sim time 0 in lockstep, wall time in real time)",
 )  # fmt: skip
+READY = Topic(
+    "/afti/ready", DIAGNOSTIC_ARRAY, EVENTS_QOS, "controller_node",
+    "latched history: the controller says once that each of its inputs has a matched publisher (status "
+    "name: the node); the plant starts the run only then, so no input is still being discovered at t = 0",
+)  # fmt: skip
 DIAGNOSTICS = Topic(
     "/diagnostics", DIAGNOSTIC_ARRAY, DIAGNOSTICS_QOS, "all",
     "1 Hz node status (diagnostic_msgs convention): rates, rejections, timeouts, timing",
@@ -179,7 +184,7 @@ BLEND_NAMES: tuple[str, ...] = ("stick", "lowpassed", "washedout")
 
 AFTI_TOPICS: tuple[Topic, ...] = (
     MEASUREMENT, STATE, SURFACES, ACTUATOR_COMMAND, REFERENCE, ERROR, INTEGRATOR, TIMING,
-    GAINS, FAILURE, FAILURE_STATUS, EVENTS, TICK, RUN_START, DIAGNOSTICS, STICK, STICK_BLEND,
+    GAINS, FAILURE, FAILURE_STATUS, EVENTS, TICK, RUN_START, READY, DIAGNOSTICS, STICK, STICK_BLEND,
 )  # fmt: skip
 """Every topic of the graph (the recorder's default list; /clock is added in lockstep)."""
 

@@ -19,7 +19,7 @@ VECTOR_TOPICS = (
     topics.MEASUREMENT, topics.STATE, topics.SURFACES, topics.ACTUATOR_COMMAND, topics.REFERENCE,
     topics.ERROR, topics.INTEGRATOR, topics.TIMING,
 )  # fmt: skip
-STATUS_TOPICS = (topics.GAINS, topics.FAILURE, topics.EVENTS, topics.DIAGNOSTICS)
+STATUS_TOPICS = (topics.GAINS, topics.FAILURE, topics.EVENTS, topics.READY, topics.DIAGNOSTICS)
 
 
 class Collector:

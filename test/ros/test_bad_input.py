@@ -380,6 +380,29 @@ def test_plant_flies_on_with_a_silent_controller(domain, tmp_path, probes, proce
     assert any(d["controller_silent"] == "True" for d in diagnostics)
 
 
+def test_plant_does_not_start_while_a_controller_input_has_no_publisher(domain, tmp_path, processes):
+    """No command_node: the controller's /afti/reference has no publisher, so no run starts; both say why."""
+    env = _env(domain)
+    controller = _start("controller_node", CASE_FILE, env, tmp_path / "controller.log")
+    injector = _start("failure_injector_node", CASE_FILE, env, tmp_path / "injector.log")
+    plant = _start(
+        "plant_node",
+        CASE_FILE,
+        env,
+        tmp_path / "plant.log",
+        wait_for_nodes="[controller_node, failure_injector_node]",
+        startup_timeout_s="8.0",
+    )
+    processes.extend([controller, injector, plant])
+    rc = plant.wait(timeout=60.0)
+    text = (tmp_path / "plant.log").read_text(encoding="utf-8")
+    assert rc == 1, text
+    errors = [line for line in text.splitlines() if "[ERROR]" in line]
+    # The plant names what it waited for: only the controller's inputs, everything else was up.
+    assert len(errors) == 1 and errors[0].endswith("not up after 8.0 s: controller_node's inputs matched (/afti/ready)")
+    assert "event run_start" not in text
+
+
 def test_plant_survives_a_long_silent_run(domain, tmp_path, probes, processes):
     probe, rc, stderr, _ = _plant_silent(domain, tmp_path, probes, processes, 8.0)
     assert "Traceback" not in stderr

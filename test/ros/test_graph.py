@@ -94,6 +94,12 @@ def _batch(run_id: str):
 def test_lockstep_graph_reproduces_the_batch_simulator(lockstep_runs, run_id):
     run = lockstep_runs[run_id]
     run.assert_clean()
+    # The run started after the controller said each of its lockstep inputs had a publisher.
+    (ready,) = run.collector.messages[topics.READY.name]
+    assert ready.status[0].name == "controller_node"
+    assert status_values(ready)["inputs"].split(", ") == [
+        topics.MEASUREMENT.name, topics.REFERENCE.name, topics.FAILURE_STATUS.name
+    ]  # fmt: skip
     batch = _batch(run_id)
     n = len(batch.t_s)
     col = run.collector
@@ -155,6 +161,10 @@ def test_realtime_graph_flies_at_50_hz_and_survives_the_failure(domain, ros_env,
     col = run.collector
     col.close()
     run.assert_clean()
+    (ready,) = col.messages[topics.READY.name]  # real time: the run start and the failure event matter too
+    assert status_values(ready)["inputs"].split(", ") == [
+        topics.MEASUREMENT.name, topics.REFERENCE.name, topics.RUN_START.name, topics.FAILURE.name
+    ]  # fmt: skip
     stamps, timing = col.vectors(topics.TIMING.name)
     events = {m.status[0].message: status_values(m) for m in col.messages[topics.EVENTS.name]}
     run_s = float(events["run_complete"]["time_s"]) - float(events["run_start"]["time_s"])

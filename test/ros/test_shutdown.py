@@ -25,7 +25,7 @@ from rclpy.node import Node
 
 from afti_fcs.core.cases import load_case
 from afti_fcs.core.runs import simulate_case
-from afti_fcs.nodes import topics
+from afti_fcs.nodes import STACK_DUMP_SIGNAL, topics
 from afti_fcs.nodes.startup import SPIN_POLL_S
 from afti_fcs.recording.batch import write_batch_mcap
 from afti_fcs.recording.reader import open_recording
@@ -74,21 +74,29 @@ def test_a_signal_sets_the_stop_flag_and_leaves_the_context_alone(ros_env, sig):
     assert out.stdout.split() == ["True", "True"], out.stderr
 
 
-@pytest.mark.parametrize("executor", ["single_threaded", "events"])
-@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
-def test_a_spinning_node_stops_cleanly(ros_env, tmp_path, executor, sig):
-    log = tmp_path / "failure_injector_node.log"
+def _spinning_injector(ros_env: dict[str, str], log: Path, executor: str = "single_threaded") -> subprocess.Popen:
+    """A failure_injector_node (real time, idle) that has started spinning; output to ``log``."""
     argv = [str(BIN / "failure_injector_node"), "--ros-args", "--params-file", str(REALTIME)]
     argv += ["-p", f"executor:={executor}"]
     with open(log, "w", encoding="utf-8") as out:
         proc = subprocess.Popen(argv, env=ros_env, stdout=out, stderr=subprocess.STDOUT)
+    deadline = time.monotonic() + START_TIMEOUT_S
+    # Its start-up line is logged after the node (timers, service) exists and before spinning.
+    while "failure_injector_node]: right_tail_floating" not in log.read_text(encoding="utf-8"):
+        if proc.poll() is not None or time.monotonic() > deadline:
+            proc.kill()
+            pytest.fail(f"failure_injector_node did not start: {log.read_text(encoding='utf-8')}")
+        time.sleep(0.05)
+    time.sleep(1.5)  # spinning: the 1 Hz diagnostics timer has fired
+    return proc
+
+
+@pytest.mark.parametrize("executor", ["single_threaded", "events"])
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_a_spinning_node_stops_cleanly(ros_env, tmp_path, executor, sig):
+    log = tmp_path / "failure_injector_node.log"
+    proc = _spinning_injector(ros_env, log, executor)
     try:
-        deadline = time.monotonic() + START_TIMEOUT_S
-        # Its start-up line is logged after the node (timers, service) exists and before spinning.
-        while "failure_injector_node]: right_tail_floating" not in log.read_text(encoding="utf-8"):
-            assert proc.poll() is None and time.monotonic() < deadline, log.read_text(encoding="utf-8")
-            time.sleep(0.05)
-        time.sleep(1.5)  # spinning: the 1 Hz diagnostics timer has fired
         sent = time.monotonic()
         proc.send_signal(sig)
         rc = proc.wait(timeout=30)
@@ -102,6 +110,25 @@ def test_a_spinning_node_stops_cleanly(ros_env, tmp_path, executor, sig):
     assert "Traceback" not in text, text
     # The loop notices the flag within one spin_once wait; allow for a loaded machine.
     assert stopped_s < SPIN_POLL_S + 5.0
+
+
+def test_sigusr1_writes_every_threads_stack_and_the_node_carries_on(ros_env, tmp_path):
+    log = tmp_path / "failure_injector_node.log"
+    proc = _spinning_injector(ros_env, log)
+    try:
+        proc.send_signal(STACK_DUMP_SIGNAL)
+        deadline = time.monotonic() + 30.0
+        while "Most recent call first" not in log.read_text(encoding="utf-8") and time.monotonic() < deadline:
+            time.sleep(0.05)
+        text = log.read_text(encoding="utf-8")
+        assert "Current thread" in text and "in _spin" in text, text  # the main thread, in the spin loop
+        assert proc.poll() is None  # still running
+        proc.send_signal(signal.SIGINT)
+        assert proc.wait(timeout=30) == 0
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
 
 
 def test_ctrl_c_on_play_says_interrupted(domain, ros_env, tmp_path):
