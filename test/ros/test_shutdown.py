@@ -118,7 +118,7 @@ def test_sigusr1_writes_every_threads_stack_and_the_node_carries_on(ros_env, tmp
     try:
         proc.send_signal(STACK_DUMP_SIGNAL)
         deadline = time.monotonic() + 30.0
-        while "Most recent call first" not in log.read_text(encoding="utf-8") and time.monotonic() < deadline:
+        while "in _spin" not in log.read_text(encoding="utf-8") and time.monotonic() < deadline:
             time.sleep(0.05)
         text = log.read_text(encoding="utf-8")
         assert "Current thread" in text and "in _spin" in text, text  # the main thread, in the spin loop
