@@ -107,9 +107,6 @@ class NodeGraph:
         self.env = dict(os.environ if env is None else env)
         self.env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
         self.env.setdefault("PYTHONUNBUFFERED", "1")
-        # Tiny matrices: one BLAS thread per node (a BLAS thread pool spins a core each).
-        for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
-            self.env.setdefault(var, "1")
         self.processes: dict[str, subprocess.Popen] = {}
         self._logs: dict[str, Path] = {}
 

@@ -106,6 +106,11 @@ def play(
     wait_for_subscribers : int
         Before starting, wait until every publisher has this many subscriptions
         (so a recorder that is starting catches the first message).
+
+    Raises
+    ------
+    KeyboardInterrupt
+        After SIGINT or SIGTERM, once the node is cleaned up (how many were played in its message).
     """
     import rclpy
     from rclpy.node import Node
@@ -131,8 +136,9 @@ def play(
                 pubs[name] = node.create_publisher(message_class(type_name), name, _qos(name, metadata, depth))
             _wait_for_subscribers(pubs, wait_for_subscribers, wait_timeout_s, stop)
             played = _publish_on_time(pubs, messages, rate, stop)
-            for pub in pubs.values() if not stop.is_set() else ():
-                pub.wait_for_all_acked(rclpy.duration.Duration(seconds=wait_timeout_s))
+            if not stop.is_set():
+                for pub in pubs.values():
+                    pub.wait_for_all_acked(rclpy.duration.Duration(seconds=wait_timeout_s))
         finally:
             node.destroy_node()
             rclpy.try_shutdown(context=context)

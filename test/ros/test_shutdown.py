@@ -3,10 +3,10 @@
 rclpy's own signal handlers shut the context down from another thread, which
 races with the executor building its next wait set: once in a few hundred stops
 a node exited 1 with "failed to initialize wait set: the given context is not
-valid" after a clean run (seen in CI). afti_fcs/nodes/startup.py therefore
-installs handlers that only set a flag; the first test checks that invariant,
-the second that real node processes stop cleanly on either signal. Ctrl-C on
-``afti-fcs play`` (no executor, rclpy's handlers off too) says "interrupted".
+valid" after a clean run (seen in CI). afti_fcs/stop_signals.py therefore
+installs handlers that only set a flag. The tests check that invariant, that
+real node processes stop cleanly on either signal, that SIGUSR1 dumps a node's
+stacks, and that ``afti-fcs play`` and ``afti-fcs demo`` stop cleanly too.
 """
 
 from __future__ import annotations
