@@ -1,16 +1,24 @@
-"""Benchmark (prints figures, asserts nothing): all 56 cases, and python-control on the same loops.
+"""Benchmark (prints figures, asserts nothing): all 56 cases, three ways, on the same loops in the same run.
 
-Our simulator steps the sampled-data loop sample by sample (it records every
-signal and supports mid-run failures and limits); python-control's
-``forced_response`` propagates the same closed-loop transition matrix, built by
-``afti_fcs.core.simulation.closed_loop_matrix``, in one call.
+- ``simulate_case`` one case at a time, sample by sample (the scalar loop the ROS nodes share);
+- ``simulate_batch``: the 56 cases stepped together, numpy over the scenario axis
+  (its ``plan_batch`` -- Porter's design and the discretised loops -- timed apart);
+- python-control's ``forced_response`` on the same closed-loop transition matrices
+  (built by ``afti_fcs.core.simulation.closed_loop_matrix``, outside its timing, as
+  the batch's loops are outside ``simulate_batch``'s), inputs v(t) built beforehand.
+
+The batch and python-control are timed alternately (A B A B, ``--repeats`` times) and
+their medians compared, so a busy machine slows both alike.
 """
 
+import argparse
+import statistics
 import time
 
 import control
 import numpy as np
 
+from afti_fcs.core.batch_simulation import Scenario, plan_batch, simulate_batch
 from afti_fcs.core.cases import all_cases
 from afti_fcs.core.flight_conditions import load_flight_condition
 from afti_fcs.core.indices import ModelKind, Surface
@@ -36,23 +44,45 @@ def closed_loop_system(case, design) -> control.StateSpace:
 
 
 def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=7, help="alternate timings of each (default 7)")
+    args = parser.parse_args()
     cases = all_cases()
-    designs = [design_case(c) for c in cases]
+    scenarios = [Scenario.of(c) for c in cases]
+
+    start = time.perf_counter()
+    plan = plan_batch(scenarios)  # first call in this process: the designs and discretisations from nothing
+    design_cold = time.perf_counter() - start
+    samples = int(sum(r.n_samples for r in plan.runs))
+
     t0 = time.perf_counter()
     for c in cases:
         simulate_case(c)
-    ours = time.perf_counter() - t0
-    systems = [closed_loop_system(c, d) for c, d in zip(cases, designs)]
-    t0 = time.perf_counter()
+    scalar = time.perf_counter() - t0
+
+    systems = [closed_loop_system(c, design_case(c)) for c in cases]
+    inputs = []
     for c, sys_ in zip(cases, systems):
-        T = sys_.dt
-        t = np.arange(int(round(default_duration_s(c.command) / T)) + 1) * T
-        v = np.array([c.command.value(tk) for tk in t]).T
-        control.forced_response(sys_, T=t, U=v)
-    theirs = time.perf_counter() - t0
-    print(f"afti_fcs simulate_case, 56 cases: {ours:.3f} s ({1000 * ours / 56:.1f} ms per case)")
-    print(f"python-control forced_response, same 56 closed loops: {theirs:.3f} s")
-    print(f"ratio afti_fcs / python-control: {ours / theirs:.2f}")
+        t = np.arange(int(round(default_duration_s(c.command) / sys_.dt)) + 1) * sys_.dt
+        inputs.append((t, np.asarray(c.command.magnitudes)[:, None] * c.command.profile(t)[None, :]))
+
+    ours, theirs = [], []
+    for _ in range(args.repeats):
+        t0 = time.perf_counter()
+        simulate_batch(plan)
+        ours.append(time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        for sys_, (t, v) in zip(systems, inputs):
+            control.forced_response(sys_, T=t, U=v)
+        theirs.append(time.perf_counter() - t0)
+    batch, pc = statistics.median(ours), statistics.median(theirs)
+    print(f"56 thesis cases, {samples} samples, limits off (as the thesis)")
+    print(f"  design (plan_batch, cold: 56 Porter designs + discretised loops): {design_cold:.3f} s  [goal < 0.2 s]")
+    print(f"  simulate_case one by one:                 {scalar:.3f} s")
+    print(f"  simulate_batch, median of {args.repeats}:             {batch:.4f} s  (min {min(ours):.4f})")
+    print(f"  python-control forced_response, median:   {pc:.4f} s  (min {min(theirs):.4f})")
+    print(f"  speed-up batch vs python-control: {pc / batch:.1f}x  [goal >= 5x]")
+    print(f"  speed-up batch vs one by one: {scalar / batch:.0f}x")
 
 
 if __name__ == "__main__":

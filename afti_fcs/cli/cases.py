@@ -24,6 +24,7 @@ from afti_fcs.core.delay_design import (
     design_for_delay,
     resolve_delay_design,
 )
+from afti_fcs.core.errors import ConfigError, SimulationError
 from afti_fcs.core.failures import THESIS_FAILURE, failure_mode
 from afti_fcs.core.flight_conditions import load_flight_condition
 from afti_fcs.core.indices import FLIGHT_CONDITIONS, MANEUVERS, ModelKind
@@ -223,14 +224,61 @@ def cmd_fdi_study(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_batch(args: argparse.Namespace) -> int:
+    """Fly the 56 thesis cases together with the vectorised batch simulator, timed inside this process."""
+    from time import perf_counter
+
+    from afti_fcs.core.batch_simulation import Scenario, plan_batch, simulate_batch
+    from afti_fcs.core.cases import all_cases
+
+    if not args.all_cases:
+        raise ConfigError(
+            "afti-fcs batch flies the thesis cases: give --all-cases (a sweep of scenarios: afti-fcs sweep)"
+        )
+    cases = all_cases()
+    scenarios = [Scenario.of(case, limits=args.limits) for case in cases]
+    start = perf_counter()
+    plan = plan_batch(scenarios)  # Porter's design of every case and its discretised loop
+    designed = perf_counter()
+    result = simulate_batch(plan)
+    flown = perf_counter()
+    failed = [e for e in result.error if e is not None]
+    if failed:
+        raise SimulationError(f"{len(failed)} of the thesis cases did not finish: {failed[0]}")
+    out = {
+        "cases": len(cases),
+        "samples": int(result.n_samples.sum()),
+        "design_s": round(designed - start, 6),
+        "simulate_s": round(flown - designed, 6),
+    }
+    if args.json:
+        print(json.dumps(out))
+    else:
+        kind = "Table 3-1 limits" if args.limits else "linear"
+        print(
+            f"{out['cases']} thesis cases, {out['samples']} samples ({kind}):"
+            f" designed in {out['design_s']:.3f} s, flown together in {out['simulate_s']:.3f} s"
+        )
+    return 0
+
+
 def add_parsers(sub: argparse._SubParsersAction) -> None:
-    """Register ``design``, ``simulate`` and ``reproduce`` on the ``afti-fcs`` subparsers."""
+    """Register ``design``, ``simulate``, ``batch`` and ``reproduce`` on the ``afti-fcs`` subparsers."""
     p = sub.add_parser("design", help="design K0, K1 for one case")
     _add_case_args(p)
     _add_failure_arg(p)
     _add_delay_args(p)
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_design)
+
+    p = sub.add_parser("batch", help="fly all 56 thesis cases at once (vectorised) and time it")
+    p.add_argument("--all-cases", action="store_true", help="the 56 thesis cases (the one batch this command flies)")
+    p.add_argument("--limits", action="store_true", help="apply the Table 3-1 limits (default off, as the thesis)")
+    p.add_argument("--json", action="store_true",
+                   help='print {"cases", "samples", "design_s", "simulate_s"}: samples = sample instants of all '
+                        "cases together; design_s = Porter's design and the discretised loops; simulate_s = flying "
+                        "them")  # fmt: skip
+    p.set_defaults(func=cmd_batch)
 
     p = sub.add_parser("simulate", help="simulate one case")
     _add_case_args(p)
