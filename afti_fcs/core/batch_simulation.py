@@ -606,29 +606,30 @@ def simulate_batch(scenarios: Sequence[Scenario] | BatchPlan) -> BatchResult:
             checks[i] = _padded(loops[i].checks, checks.shape[1])
 
     v_part, gust_part, sensor_part = layout.v, layout.gust, layout.sensor
-    rec_q = np.empty((S, N, layout.width))  # q(k) of every sample (all written): the signals are rebuilt from it
-    s = np.zeros((S, ns))
-    q = np.zeros((S, layout.width))
+    # q(k) of every sample: the flight writes s(k+1) into it, the signals are rebuilt from it
+    rec_q = np.empty((S, N, layout.width))
+    rec_q[:, 0, :ns] = 0.0  # trim
+    rec_q[:, :, v_part] = q_v
+    if disturbed:
+        rec_q[:, :, gust_part], rec_q[:, :, sensor_part] = q_gust, q_sensor
     with np.errstate(over="ignore", invalid="ignore"):
         for k in range(N):
             for i in swaps_at.get(k, ()):
-                s[i, layout.z] = _swap_integrator(runs[i], s[i, layout.z])
+                rec_q[i, k, layout.z] = _swap_integrator(runs[i], rec_q[i, k, layout.z])
                 swapped[i] = True
                 change_phase(i)
                 swapped_from[i] = k
                 reconfigured[i] = k * T
-            q[:, :ns], q[:, v_part] = s, q_v[:, k]
-            if disturbed:
-                q[:, gust_part], q[:, sensor_part] = q_gust[:, k], q_sensor[:, k]
+            q = rec_q[:, k]  # s(k) is already in place: the previous period wrote it there
             for i in quantised_rows:  # the one nonlinear sensor effect: rounding to the quantum
                 raw = loops[i].sensed @ q[i]
                 step = np.where(quantum[i] > 0.0, quantum[i], 1.0)
                 q_sensor[i, k] += np.where(quantum[i] > 0.0, np.round(raw / step) * step, raw) - raw
                 q[i, sensor_part] = q_sensor[i, k]
-            rec_q[:, k] = q
             if k == N - 1:
                 break
-            s_next = _matvec(transition, q)
+            s_next = rec_q[:, k + 1, :ns]
+            np.matmul(transition, q[:, :, None], out=s_next[:, :, None])
             scalar = []
             for i in failures_at.get(k, ()):
                 if not runs[i].fails_on_sample:
@@ -654,7 +655,7 @@ def simulate_batch(scenarios: Sequence[Scenario] | BatchPlan) -> BatchResult:
                 failures = frozenset({r.failure}) if plant_failed[i] else r.start_failures
                 try:
                     s_next[i, :n] = _scalar_period(
-                        r, failures, s[i, :n], lp.held @ q[i], lp.new @ q[i], k, q_gust[i, k], fails
+                        r, failures, q[i, :n], lp.held @ q[i], lp.new @ q[i], k, q_gust[i, k], fails
                     )
                 except SimulationError as exc:  # RK45 gave up: this run ends, the batch goes on
                     s_next[i] = np.nan
@@ -669,7 +670,6 @@ def simulate_batch(scenarios: Sequence[Scenario] | BatchPlan) -> BatchResult:
                     error[i] = error[i] or f"the state left the finite range at t = {(k + 1) * T:.2f} s (unstable loop)"
                 alive &= ~bad
                 s_next[~np.isfinite(s_next)] = 0.0  # a dead run, or past a run's end: not part of it
-            s = s_next
 
     # the signals, rebuilt from q(k) with the maps of the phase each sample was flown in
     rec_s = rec_q[:, :, :ns]
