@@ -29,9 +29,9 @@ reproduce: $(STAMP)
 test: $(STAMP)
 	$(BIN)/python -m pytest -q test
 
-# Everything but the tests that start node processes (marked graph): well under a minute.
+# Everything but the tests that start node processes (marked graph) or Dask clusters (marked cluster): well under a minute.
 test-fast: $(STAMP)
-	$(BIN)/python -m pytest -q -m "not graph" test
+	$(BIN)/python -m pytest -q -m "not graph and not cluster" test
 
 lint: $(STAMP)
 	$(BIN)/ruff check . && $(BIN)/ruff format --check .

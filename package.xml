@@ -27,6 +27,10 @@
   <!-- PyPI only (pinned in requirements.txt); rosdep's convention for pip keys. -->
   <exec_depend>python3-mcap-pip</exec_depend>
   <exec_depend>python3-mcap-ros2-support-pip</exec_depend>
+  <!-- sweeps (afti_fcs/sweep): Dask and its distributed scheduler, results in Parquet -->
+  <exec_depend>python3-dask-pip</exec_depend>
+  <exec_depend>python3-distributed-pip</exec_depend>
+  <exec_depend>python3-pyarrow-pip</exec_depend>
   <!-- launch/afti_fcs.launch.py, on a full ROS 2 install (not in the PyPI set-up). -->
   <exec_depend>launch</exec_depend>
   <exec_depend>launch_ros</exec_depend>
@@ -35,6 +39,7 @@
   <test_depend>python3-pytest</test_depend>
   <test_depend>domain_coordinator</test_depend>
   <test_depend>python3-rosbags-pip</test_depend>
+  <test_depend>python3-psutil</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

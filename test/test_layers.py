@@ -1,6 +1,6 @@
 """The package's layers: no module imports from a layer above its own, and no two packages import each other.
 
-Layers, bottom to top (README "Module map"): core (numpy/scipy only) < wire (the
+Layers, bottom to top (README "Module map"): core (numpy/scipy only) < sweep (Dask) < wire (the
 ROS boundary) < recording < nodes < reports < graph < cli. Read from the source
 with ``ast``, so it holds for imports inside functions too.
 """
@@ -14,7 +14,7 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parents[1] / "afti_fcs"
 
-LAYERS = ("core", "wire", "recording", "nodes", "reports", "graph", "cli")
+LAYERS = ("core", "sweep", "wire", "recording", "nodes", "reports", "graph", "cli")
 """Bottom to top."""
 
 

@@ -20,6 +20,10 @@ KEYS = {
     "mcap_ros2": "python3-mcap-ros2-support-pip",
     "pytest": "python3-pytest",
     "rosbags": "python3-rosbags-pip",
+    "dask": "python3-dask-pip",
+    "distributed": "python3-distributed-pip",
+    "pyarrow": "python3-pyarrow-pip",
+    "psutil": "python3-psutil",
 }
 # Imported only by the tests' own helpers, or not a dependency at all.
 NOT_DEPENDENCIES = {"afti_fcs", "support", "config"}

@@ -15,7 +15,7 @@ import signal
 import sys
 
 from afti_fcs import __version__
-from afti_fcs.cli import blended, cases, graph, recording
+from afti_fcs.cli import blended, cases, envelope, graph, recording, sweep
 from afti_fcs.core.errors import AftiError
 
 
@@ -24,7 +24,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="afti-fcs", description="design, simulate, fly and record the AFTI/F-16 loop")
     parser.add_argument("--version", action="version", version=f"afti-fcs {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
-    for group in (cases, graph, blended, recording):
+    for group in (cases, graph, blended, recording, sweep, envelope):
         group.add_parsers(sub)
     return parser
 

@@ -81,6 +81,10 @@ class Scenario:
         return cls(case, SimulationOptions(**options))  # type: ignore[arg-type]
 
 
+_HEALTHY_MIXING = mixing_matrix(ModelKind.HEALTHY)
+_failure_mixing = cache(failure_mixing)
+
+
 @cache
 def thesis_gains(flight_condition: str, maneuver: str, kind: ModelKind, failure: FailureMode | None) -> PorterGains:
     """The thesis design (Eq. 3-3's M) of a case, the failed model designed for ``failure``.
@@ -316,7 +320,9 @@ class _Run:
             if g is not None and g.parameters.sampling_time_s != T:
                 raise SimulationError(f"gains sampled at {g.parameters.sampling_time_s} s for a case sampled at {T} s")
         self.gains, self.failed_gains = gains, failed_gains
-        self.start_mixing = failure_mixing(opts.failure) if start_failed else mixing_matrix(ModelKind.HEALTHY)
+        self.failed_mixing = _failure_mixing(opts.failure)
+        self.start_mixing = self.failed_mixing if start_failed else _HEALTHY_MIXING
+        self._loops: dict[tuple[object, ...], _Loop] = {}
         # events: the period the surface fails in, the sample the gains swap at
         self.failure_period = None
         self.fails_on_sample = False
@@ -352,11 +358,17 @@ class _Run:
 
         ``failing``: the period the failure starts on its sample (measured as started, stepped failed).
         """
-        failures = frozenset({self.failure}) if plant_failed else self.start_failures
-        stepped = frozenset({self.failure}) if failing else None
-        if swapped:
-            return _loop(self, failures, self.failed_gains, failure_mixing(self.failure), layout, stepped)
-        return _loop(self, failures, self.gains, self.start_mixing, layout, stepped)
+        key = (plant_failed, swapped, failing, layout)
+        loop = self._loops.get(key)
+        if loop is None:
+            failures = frozenset({self.failure}) if plant_failed else self.start_failures
+            stepped = frozenset({self.failure}) if failing else None
+            if swapped:
+                loop = _loop(self, failures, self.failed_gains, self.failed_mixing, layout, stepped)
+            else:
+                loop = _loop(self, failures, self.gains, self.start_mixing, layout, stepped)
+            self._loops[key] = loop
+        return loop
 
 
 def _noise(disturbances: Disturbances, n_samples: int) -> tuple[np.ndarray, ...] | None:
@@ -599,9 +611,14 @@ def simulate_batch(scenarios: Sequence[Scenario] | BatchPlan) -> BatchResult:
     error: list[str | None] = [None] * S
     alive = np.ones(S, dtype=bool)
 
+    # Runs flying the same loop (a sweep's chunk: one case, a few phases) are stepped by one BLAS
+    # product for them all; a batch of mostly distinct loops (the 56 thesis cases) by a stacked one.
+    shared = _SharedLoops(loops)
+
     def change_phase(i: int) -> None:
         loops[i] = runs[i].loop(bool(plant_failed[i]), bool(swapped[i]), layout)
         transition[i] = loops[i].transition
+        shared.move(i, loops[i])
         if checks is not None:
             checks[i] = _padded(loops[i].checks, checks.shape[1])
 
@@ -629,7 +646,11 @@ def simulate_batch(scenarios: Sequence[Scenario] | BatchPlan) -> BatchResult:
             if k == N - 1:
                 break
             s_next = rec_q[:, k + 1, :ns]
-            np.matmul(transition, q[:, :, None], out=s_next[:, :, None])
+            if shared.worth_it:
+                for rows, matrix in shared.groups():
+                    s_next[rows] = q[rows] @ matrix.T
+            else:
+                np.matmul(transition, q[:, :, None], out=s_next[:, :, None])
             scalar = []
             for i in failures_at.get(k, ()):
                 if not runs[i].fails_on_sample:
@@ -677,24 +698,16 @@ def simulate_batch(scenarios: Sequence[Scenario] | BatchPlan) -> BatchResult:
     failed_at = samples >= plant_failed_from[:, None]
     swapped_at = samples >= swapped_from[:, None]
 
-    # every sample through its run's starting loop, then the samples of the runs that changed phase again
-    start_failed = np.array([bool(r.start_failures) for r in runs])
-    first = [r.loop(bool(pf), False, layout) for r, pf in zip(runs, start_failed)]
-    signals = rec_q @ np.stack([lp.signals for lp in first]).transpose(0, 2, 1)
-    floating = np.broadcast_to(np.stack([lp.floating for lp in first])[:, None, :], (S, N, N_SURFACES)).copy()
-    changed = np.flatnonzero((swapped_from < N) | ((plant_failed_from > 0) & (plant_failed_from < N)))
-    for pf, sw in ((True, False), (False, True), (True, True)):
-        mask = (failed_at[changed] == pf) & (swapped_at[changed] == sw)
-        mask &= ~((start_failed[changed, None] == pf) & (not sw))  # the starting phase is done
-        here = np.flatnonzero(mask.any(axis=1))
-        if not here.size:
-            continue
-        rows = changed[here]
-        loops_here = [runs[i].loop(pf, sw, layout) for i in rows]
-        part = rec_q[rows] @ np.stack([lp.signals for lp in loops_here]).transpose(0, 2, 1)
-        signals[rows] = np.where(mask[here, :, None], part, signals[rows])
-        flt = np.stack([lp.floating for lp in loops_here])[:, None, :]
-        floating[rows] = np.where(mask[here, :, None], flt, floating[rows])
+    # each stretch of samples a run flew in one loop (at most three: before its failure, after it,
+    # after its swap) through that loop's maps: one matrix product per stretch, no gathering
+    signals = np.empty((S, N, 40))
+    floating = np.empty((S, N, N_SURFACES), dtype=bool)
+    for i, r in enumerate(runs):
+        cuts = sorted({0, N, min(int(plant_failed_from[i]), N), min(int(swapped_from[i]), N)})
+        for a, b in zip(cuts, cuts[1:]):
+            lp = r.loop(bool(failed_at[i, a]), bool(swapped_at[i, a]), layout)
+            np.matmul(rec_q[i, a:b], lp.signals.T, out=signals[i, a:b])
+            floating[i, a:b] = lp.floating
     sensed, e = signals[:, :, _SIGNALS["sensed"]], signals[:, :, _SIGNALS["e"]]
     x = rec_s[:, :, :n]
     deflection = np.where(floating, np.nan, x[:, :, N_AIRCRAFT_STATES : N_AIRCRAFT_STATES + N_SURFACES])
@@ -738,6 +751,35 @@ def simulate_batch(scenarios: Sequence[Scenario] | BatchPlan) -> BatchResult:
             for r in runs
         ],
     )
+
+
+class _SharedLoops:
+    """Which runs fly which loop now, to step each group of runs sharing one with a single matrix product."""
+
+    GROUPING = 8
+    """Group when the runs outnumber their distinct loops this many times over."""
+
+    def __init__(self, loops: list[_Loop]) -> None:
+        self._of = [id(lp) for lp in loops]
+        self._matrix = {id(lp): lp.transition for lp in loops}
+        self._groups: list[tuple[np.ndarray, np.ndarray]] | None = None
+
+    @property
+    def worth_it(self) -> bool:
+        return len(self._of) >= self.GROUPING * len(set(self._of))
+
+    def move(self, i: int, loop: _Loop) -> None:
+        """Run ``i`` flies ``loop`` from now on."""
+        self._of[i] = id(loop)
+        self._matrix[id(loop)] = loop.transition
+        self._groups = None
+
+    def groups(self) -> list[tuple[np.ndarray, np.ndarray]]:
+        """(rows, transition) for each loop flown now."""
+        if self._groups is None:
+            of = np.array(self._of)
+            self._groups = [(np.flatnonzero(of == key), self._matrix[key]) for key in dict.fromkeys(self._of)]
+        return self._groups
 
 
 @cache
@@ -793,7 +835,7 @@ def _swap_integrator(run: _Run, z: np.ndarray) -> np.ndarray:
         if run.failure.commandable:
             output_map = np.eye(N_OUTPUTS)
         else:
-            output_map = failure_mixing(run.failure).T @ mixing_matrix(ModelKind.HEALTHY)
+            output_map = run.failed_mixing.T @ _HEALTHY_MIXING
         return np.linalg.lstsq(run.failed_gains.K1, output_map @ run.gains.K1 @ z, rcond=None)[0]
     return z.copy()
 
