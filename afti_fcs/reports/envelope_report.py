@@ -69,8 +69,24 @@ def read_results(out_dir: Path) -> list[dict[str, object]]:
     return table.to_pylist()
 
 
-def read_latencies(path: Path) -> dict[str, dict[str, float | None]]:
-    """The detection study's measured latency per case: ``{case: {"p50_s": ..., "max_s": ...}}``.
+class Latencies(dict):
+    """The detection study's measured latencies, per case and per case and failure mode.
+
+    As a dict: ``{case: {"p50_s": ..., "max_s": ...}}`` pooled over the study's
+    failure modes; :meth:`of`: one case and failure mode (from the study's runs).
+    """
+
+    def __init__(self, pooled: dict[str, dict[str, float | None]], per_failure: dict[tuple[str, str], dict]) -> None:
+        super().__init__(pooled)
+        self.per_failure = per_failure
+
+    def of(self, case: str, failure: str) -> dict[str, float | None]:
+        """Latencies of ``failure`` in ``case`` if the study flew it there, else the case's pooled ones."""
+        return self.per_failure.get((case, failure)) or self.get(case, {})
+
+
+def read_latencies(path: Path) -> Latencies:
+    """The detection study's measured latency per case (and per case and failure mode, from its runs).
 
     Raises
     ------
@@ -97,7 +113,14 @@ def read_latencies(path: Path) -> dict[str, dict[str, float | None]]:
             "p50_s": row["detection_latency_p50_s"],
             "max_s": row["detection_latency_max_s"],
         }
-    return out
+    measured: dict[tuple[str, str], list[float]] = defaultdict(list)
+    for run in data.get("runs") or []:
+        if isinstance(run, dict) and run.get("failure") and isinstance(run.get("latency_s"), (int, float)):
+            measured[(case_id(run["flight_condition"], run["maneuver"]), run["failure"])].append(run["latency_s"])
+    per_failure = {
+        key: {"p50_s": float(np.percentile(values, 50)), "max_s": max(values)} for key, values in measured.items()
+    }
+    return Latencies(out, per_failure)
 
 
 def fast_enough(d_star_s: float | None, lower_bound: bool, max_latency_s: float | None) -> str:
@@ -159,7 +182,7 @@ def case_delay_figure(
     path: Path,
     *,
     failure: str,
-    latencies: dict[str, dict[str, float | None]] | None = None,
+    latencies: Latencies | None = None,
 ) -> Path:
     """Heat map case x detection delay, one panel per policy, for one failure mode.
 
@@ -189,8 +212,8 @@ def case_delay_figure(
             if e is not None and e["d_star_s"] is not None:
                 x = delays.index(e["d_star_s"]) + 0.5
                 ax.plot([x, x], [i - 0.5, i + 0.5], color="k", lw=2)
-            lat = (latencies or {}).get(c)
-            if lat is not None:
+            lat = latencies.of(c, failure) if latencies is not None else None
+            if lat:
                 for key, marker in (("p50_s", "o"), ("max_s", "v")):
                     if lat.get(key) is not None:
                         ax.plot(_delay_position(delays, float(lat[key])), i, marker=marker, color="k", ms=4)
@@ -238,15 +261,13 @@ def _critical_cases(envelope: list[dict[str, object]], failure: str, count: int)
     return sorted(worst, key=lambda c: (worst[c], _case_key(c)))[:count]
 
 
-def envelope_table(
-    envelope: list[dict[str, object]], latencies: dict[str, dict[str, float | None]] | None = None
-) -> list[dict[str, object]]:
+def envelope_table(envelope: list[dict[str, object]], latencies: Latencies | None = None) -> list[dict[str, object]]:
     """The envelope rows with the detector's latencies and the "fast enough" verdict added (JSON-ready)."""
     out = []
     for e in sorted(envelope, key=lambda e: (e["failure"], _case_key(e["case"]), e["policy"])):
         row = dict(e)
         if latencies is not None:
-            lat = latencies.get(e["case"], {})
+            lat = latencies.of(e["case"], e["failure"])
             row["detector_latency_p50_s"] = lat.get("p50_s")
             row["detector_latency_max_s"] = lat.get("max_s")
             row["detector_fast_enough"] = fast_enough(e["d_star_s"], e["lower_bound"], lat.get("max_s"))
@@ -289,8 +310,9 @@ def _markdown(rows: list[dict[str, object]], table: list[dict[str, object]], fig
     ]
     if latencies:
         lines += [
-            "Detector latencies: the detection study's per-case p50 and max (fdi_study.json, pooled over "
-            "the failure modes it flew); *fast enough*: max latency <= d\\*.",
+            "Detector latencies: the detection study's p50 and max for this case and failure mode "
+            "(fdi_study.json's runs; pooled over the modes it flew where it lists no runs); "
+            "*fast enough*: max latency <= d\\*.",
             "",
         ]
     head = "| case | failure | policy | d* (ms) | first failing (ms) | first failure | healthy peak |"

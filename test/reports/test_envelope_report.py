@@ -136,3 +136,18 @@ def test_latency_rows_need_their_keys(tmp_path):
     path.write_text(json.dumps({"cases": [{"flight_condition": "0.9M", "maneuver": "roll"}]}))
     with pytest.raises(ConfigError, match=r"cases\[0\] needs"):
         read_latencies(path)
+
+
+def test_latencies_of_the_failure_the_envelope_is_for(tmp_path):
+    # The study's per-case rows pool its failure modes; its runs say which mode each latency belongs to.
+    runs = [
+        {"flight_condition": "0.9M", "maneuver": "roll", "failure": "right_tail_floating", "latency_s": lat}
+        for lat in (0.02, 0.04, 0.26)
+    ] + [{"flight_condition": "0.9M", "maneuver": "roll", "failure": "rudder_stuck", "latency_s": 1.5}]
+    pooled = {"flight_condition": "0.9M", "maneuver": "roll", "detection_latency_p50_s": 0.04,
+              "detection_latency_max_s": 1.5}  # fmt: skip
+    path = tmp_path / "fdi_study.json"
+    path.write_text(json.dumps({"cases": [pooled], "runs": runs}))
+    measured = read_latencies(path)
+    assert measured.of("0.9M/roll", "right_tail_floating") == {"p50_s": 0.04, "max_s": 0.26}
+    assert measured.of("0.9M/roll", "canard_floating") == {"p50_s": 0.04, "max_s": 1.5}  # not flown: pooled
