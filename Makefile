@@ -8,7 +8,7 @@ OUT ?= out
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 export ROS_DOMAIN_ID ?= 42
 
-.PHONY: demo reproduce test test-fast lint bench bench-graph clean
+.PHONY: demo reproduce envelope test test-fast lint bench bench-graph clean
 
 $(STAMP): requirements.txt setup.py setup.cfg package.xml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -26,6 +26,11 @@ demo: $(STAMP)
 reproduce: $(STAMP)
 	$(BIN)/afti-fcs reproduce --out $(OUT)/reproduce
 
+# The reconfiguration envelope: a 4,704-run sweep on a local Dask cluster, then its report (out/envelope/).
+envelope: $(STAMP)
+	$(BIN)/afti-fcs sweep --spec config/sweeps/envelope.yaml --out $(OUT)/envelope
+	$(BIN)/afti-fcs envelope-report $(OUT)/envelope
+
 test: $(STAMP)
 	$(BIN)/python -m pytest -q test
 
@@ -38,6 +43,7 @@ lint: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python bench/bench_reproduce.py
+	$(BIN)/python bench/bench_sweep.py
 
 # 10 min of real time per executor, then the lockstep speed (about 25 min in all).
 bench-graph: $(STAMP)
