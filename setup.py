@@ -20,6 +20,7 @@ setup(
         ("share/" + package_name + "/config/yf16", glob("config/yf16/*.yaml")),
         ("share/" + package_name + "/config/params/cases", glob("config/params/cases/*.yaml")),
         ("share/" + package_name + "/config/params/demo", glob("config/params/demo/*.yaml")),
+        ("share/" + package_name + "/config/sweeps", glob("config/sweeps/*.yaml")),
         ("share/" + package_name + "/launch", glob("launch/*.launch.py")),
     ],
     install_requires=[
