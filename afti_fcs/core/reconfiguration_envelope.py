@@ -103,6 +103,7 @@ VERDICTS = ("survives", "tracking", "limits", "unbounded")
 _FAILURE_ORDER = ("unbounded", "limits", "tracking")  # ties in time: the graver first
 _DEG = 180.0 / np.pi
 _BASELINE_CACHE_SIZE = 512
+_JUDGE_BLOCK = 64  # runs judged at once by batch_metrics
 
 
 def case_id(flight_condition: str, maneuver: str) -> str:
@@ -270,6 +271,8 @@ METRIC_COLUMNS: tuple[str, ...] = (
 )
 """The metric columns of a row, after :func:`descriptor`'s."""
 
+_LIMITED_LABELS = tuple(s.label for s in LIMITED_SURFACES)  # Enum properties are slow to read per row
+_POSITION_COLUMNS = tuple(f"position_fraction_{label}" for label in _LIMITED_LABELS)
 _DEPARTURE_NAMES = ("alpha", "beta", "p", "q", "r", "A_np", "A_yp")
 _DEPARTURE_LIMITS = np.array([ALPHA_LIMIT_DEG, BETA_LIMIT_DEG, *(3 * [RATE_LIMIT_RAD_S]), LOAD_LIMIT_G, LOAD_LIMIT_G])
 
@@ -278,6 +281,40 @@ def _first(mask: np.ndarray) -> np.ndarray:
     """Index of the first True along the last axis of ``mask``, -1 where there is none."""
     k = np.argmax(mask, axis=-1)
     return np.where(np.take_along_axis(mask, k[..., None], axis=-1)[..., 0], k, -1)
+
+
+def _channel_major(a: np.ndarray) -> np.ndarray:
+    """|a| of an (S, N, m) array as a C-contiguous (S, m, N) one.
+
+    numpy reduces along a short trailing axis (m = 6) or a middle one many
+    times slower than along a contiguous last axis: with time last, each
+    reduction is one pass.
+    """
+    return np.abs(a.transpose(0, 2, 1), order="C")
+
+
+def _peak(a: np.ndarray, axis: int | tuple[int, ...]) -> np.ndarray:
+    """Largest non-NaN value of ``a`` along ``axis``, -1 where there is none (as nan_to_num(nan=-1) then max)."""
+    return np.nan_to_num(np.fmax.reduce(a, axis=axis), nan=-1.0)
+
+
+class _UniqueBaselines:
+    """The distinct baselines of a batch (scenarios of one case share theirs) and which one each scenario has."""
+
+    def __init__(self, baselines: Sequence[tuple[np.ndarray, np.ndarray]], n: int) -> None:
+        first: dict[int, int] = {}
+        unique: list[tuple[np.ndarray, np.ndarray]] = []
+        index = []
+        for b in baselines:
+            j = first.setdefault(id(b), len(unique))
+            if j == len(unique):
+                unique.append(b)
+            index.append(j)
+        self.index = np.array(index, dtype=np.intp)
+        # |e_h| (U, 6, N; ft/s, g, rad/s), channel-major as _judge compares it
+        self.error = np.ascontiguousarray(_pad([b[0] for b in unique], n, 0.0).transpose(0, 2, 1))
+        # the healthy loop's largest |deflection| / limit per sample (U, N; NaN: none), all its peak needs
+        self.fraction = np.fmax.reduce(_pad([b[1] for b in unique], n, np.nan), axis=2)
 
 
 def _judge(
@@ -290,8 +327,8 @@ def _judge(
     n: np.ndarray,
     k0: np.ndarray,
     swap: np.ndarray,
-    base_error: np.ndarray,
-    base_fraction: np.ndarray,
+    baselines: _UniqueBaselines,
+    baseline: np.ndarray,
     position_limit: np.ndarray,
     rate_limit: np.ndarray,
     band: np.ndarray,
@@ -301,38 +338,48 @@ def _judge(
 
     ``n`` samples per run, ``k0`` its first sample at or after the failure,
     ``swap`` its reconfiguration time (NaN: none); deflection and rate of the
-    limited surfaces only; limits and band per run (S, 6).
+    limited surfaces only; ``baseline`` indexes each run's healthy reference in
+    ``baselines``; limits and band per run (S, 6).
     """
+    S = len(n)
     k = np.arange(t.size)
     in_run = k[None, :] < n[:, None]
     window = in_run & (k[None, :] >= k0[:, None])  # (S, N): from the failure to the run's end
+    outside_window = ~window[:, None, :]
     with np.errstate(invalid="ignore"):
-        # (a): a floating surface is NaN, and not judged where it is (-1: never judged)
-        outside_window = ~window
-        fraction = np.abs(deflection) / position_limit[:, None, :]
-        fraction[outside_window] = np.nan
-        k_limits = _first(np.any(fraction > 1.0, axis=2))
-        peak = np.nan_to_num(fraction, copy=False, nan=-1.0).max(axis=1)  # (S, 6)
-        rate_fraction = np.abs(rate) / rate_limit[:, None, :]
-        rate_fraction[outside_window] = np.nan
-        rate_peak = np.nan_to_num(rate_fraction, copy=False, nan=-1.0).max(axis=(1, 2))
-        base = np.array(base_fraction)
-        base[outside_window] = np.nan
-        base_peak = np.nan_to_num(base, copy=False, nan=-1.0).max(axis=(1, 2))
-        # (b): the departure envelope (NaN crosses)
-        envelope = np.abs(np.stack([x[..., State.ALPHA] * _DEG, x[..., State.BETA] * _DEG,
-                                    x[..., State.P], x[..., State.Q], x[..., State.R],
-                                    y[..., Output.A_NP], y[..., Output.A_YP]], axis=2))  # fmt: skip
-        crossed = ~(envelope <= _DEPARTURE_LIMITS) & window[:, :, None]
-        k_departs = _first(np.any(crossed, axis=2))
-        which = np.argmax(crossed[np.arange(len(n)), np.maximum(k_departs, 0)], axis=1)
+        # (a): a floating surface is NaN, and not judged where it is (-1: never judged); (S, 6, N) from here
+        fraction = _channel_major(deflection)
+        fraction /= position_limit[:, :, None]
+        np.copyto(fraction, np.nan, where=outside_window)
+        k_limits = _first(np.any(fraction > 1.0, axis=1))
+        peak = _peak(fraction, axis=2)  # (S, 6)
+        rate_fraction = _channel_major(rate)
+        rate_fraction /= rate_limit[:, :, None]
+        np.copyto(rate_fraction, np.nan, where=outside_window)
+        rate_peak = _peak(rate_fraction.reshape(S, -1), axis=1)
+        base = baselines.fraction[baseline]
+        np.copyto(base, np.nan, where=outside_window[:, 0])
+        base_peak = _peak(base, axis=1)
+        # (b): the departure envelope (NaN crosses); (S, 7, N)
+        envelope = np.stack([x[..., State.ALPHA], x[..., State.BETA], x[..., State.P], x[..., State.Q],
+                             x[..., State.R], y[..., Output.A_NP], y[..., Output.A_YP]], axis=1)  # fmt: skip
+        envelope[:, :2] *= _DEG  # alpha, beta in deg
+        np.abs(envelope, out=envelope)
+        crossed = ~(envelope <= _DEPARTURE_LIMITS[:, None])
+        k_departs = _first(np.any(crossed, axis=1) & window)
+        at = np.maximum(k_departs, 0)
+        which = np.argmax(crossed[np.arange(S), :, at] & window[np.arange(S), at][:, None], axis=1)
         # (c): outside the healthy loop's error + band, anywhere in the run
-        outside = np.any(np.abs(v - y) > base_error + band[:, None, :], axis=2) & in_run
+        allowed = baselines.error[baseline]
+        allowed += band[:, :, None]
+        error = np.subtract(v.transpose(0, 2, 1), y.transpose(0, 2, 1), order="C")
+        outside = np.any(np.abs(error, out=error) > allowed, axis=1) & in_run
         last_out = np.where(np.any(outside, axis=1), t.size - 1 - np.argmax(outside[:, ::-1], axis=1), -1)
     settled_at = np.where(last_out >= 0, t[np.minimum(last_out + 1, t.size - 1)], t[0])
     settled = (last_out < n - 1) & ~np.isnan(swap)
     retrack_time = np.where(settled, np.maximum(settled_at - np.nan_to_num(swap), 0.0), np.nan)
-    peaks = lambda quantity, w: np.where(window, quantity, 0.0).max(axis=1) * w  # noqa: E731
+    # peaks over the window, 0 outside it; a NaN inside it is the peak
+    envelope_peak = np.where(window[:, None, :], envelope, 0.0).max(axis=2)  # (S, 7)
     out = {
         "peak": peak,
         "k_limits": k_limits,
@@ -342,10 +389,10 @@ def _judge(
         "departure": which,
         "retrack_time": retrack_time,
         "retracks": settled & (retrack_time <= settling_limit_s + 1e-9),
-        "alpha": peaks(envelope[..., 0], 1.0),
-        "beta": peaks(envelope[..., 1], 1.0),
-        "body_rate": peaks(np.max(envelope[..., 2:5], axis=2), _DEG),
-        "load": peaks(np.max(envelope[..., 5:7], axis=2), 1.0),
+        "alpha": envelope_peak[:, 0],
+        "beta": envelope_peak[:, 1],
+        "body_rate": np.max(envelope_peak[:, 2:5], axis=1) * _DEG,
+        "load": np.max(envelope_peak[:, 5:7], axis=1),
         "t_limits": np.where(k_limits >= 0, t[np.maximum(k_limits, 0)], np.nan),
         "t_departs": np.where(k_departs >= 0, t[np.maximum(k_departs, 0)], np.nan),
         "swap": swap,
@@ -386,8 +433,8 @@ def _row(scenario: Scenario, judged: dict[str, list], i: int, limit_s: float) ->
     row.update({
         "reconfiguration_time_s": None if row["failure_time_s"] is None else _finite_or_none(swap),
         "peak_position_fraction": None if worst is None else peak[worst],
-        "peak_surface": "" if worst is None else LIMITED_SURFACES[worst].label,
-        **{f"position_fraction_{s.label}": _finite_or_none(peak[j]) for j, s in enumerate(LIMITED_SURFACES)},
+        "peak_surface": "" if worst is None else _LIMITED_LABELS[worst],
+        **dict(zip(_POSITION_COLUMNS, map(_finite_or_none, peak))),
         "peak_rate_fraction": _nonnegative_or_none(judged["rate_peak"][i]),
         "baseline_position_fraction": _nonnegative_or_none(judged["base_peak"][i]),
         "within_limits": not math.isfinite(t_limits),
@@ -415,11 +462,13 @@ def _diverged(scenario: Scenario, error: str, settling_limit_s: float) -> dict[s
 
 
 def _limits(scenarios: Sequence[Scenario]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    fcs = [s.case.flight_condition for s in scenarios]
+    """Position and rate limits and tracking band of each scenario (S, 6), from one row per distinct case."""
+    cases: dict[tuple[str, str], int] = {}
+    index = np.array([cases.setdefault((s.case.flight_condition, s.case.maneuver), len(cases)) for s in scenarios])
     return (
-        np.stack([_position_limits_rad(fc) for fc in fcs]),
-        np.stack([_rate_limits_rad_s(fc) for fc in fcs]),
-        np.stack([tracking_band(s.case.flight_condition, s.case.maneuver) for s in scenarios]),
+        np.stack([_position_limits_rad(fc) for fc, _ in cases])[index],
+        np.stack([_rate_limits_rad_s(fc) for fc, _ in cases])[index],
+        np.stack([tracking_band(fc, maneuver) for fc, maneuver in cases])[index],
     )
 
 
@@ -497,7 +546,7 @@ def run_metrics(
         result.t_s, result.x[None], result.y[None], result.v[None],
         result.deflection[None, :, limited], result.rate[None, :, limited],
         np.array([n]), np.array([_first_failed_sample(scenario, T)]), swap,
-        _pad([baseline[0]], n, 0.0), _pad([baseline[1]], n, np.nan), position, rate, band, settling_limit_s,
+        _UniqueBaselines([baseline], n), np.zeros(1, dtype=np.intp), position, rate, band, settling_limit_s,
     )  # fmt: skip
     return _row(scenario, judged, 0, settling_limit_s)
 
@@ -505,8 +554,8 @@ def run_metrics(
 def batch_metrics(batch: BatchResult, *, settling_limit_s: float = SETTLING_LIMIT_S) -> list[dict[str, object]]:
     """:func:`run_metrics` of every scenario of ``batch``, in order (the sweep's rows for one chunk).
 
-    Judged straight from the batch's arrays, all scenarios at once (numpy over
-    the scenario and time axes). The healthy references of criterion (c) are
+    Judged straight from the batch's arrays, :data:`_JUDGE_BLOCK` scenarios at
+    a time (numpy over the scenario and time axes). The healthy references of criterion (c) are
     flown once per distinct case and options (one extra batch of a few
     scenarios) and kept for the next chunks of the same process.
     """
@@ -518,12 +567,20 @@ def batch_metrics(batch: BatchResult, *, settling_limit_s: float = SETTLING_LIMI
     limited = _LIMITED_INDEX
     position, rate, band = _limits(scenarios)
     swap = _judged_from(scenarios, np.asarray(batch.reconfiguration_time_s, dtype=float))
-    judged = _judge(
-        t, batch.x, batch.y, batch.v, batch.deflection[:, :, limited], batch.rate[:, :, limited],
-        np.asarray(batch.n_samples), np.array([_first_failed_sample(s, T) for s in scenarios]), swap,
-        _pad([b[0] for b in baselines], N, 0.0), _pad([b[1] for b in baselines], N, np.nan),
-        position, rate, band, settling_limit_s,
-    )  # fmt: skip
+    n = np.asarray(batch.n_samples)
+    k0 = np.array([_first_failed_sample(s, T) for s in scenarios])
+    unique = _UniqueBaselines(baselines, N)
+    judged: dict[str, list] = defaultdict(list)
+    # in blocks of runs: a block's temporaries stay in cache and in the allocator's reused memory, where the
+    # whole batch's would be fresh pages (page faults) on every call
+    for lo in range(0, len(scenarios), _JUDGE_BLOCK):
+        b = slice(lo, lo + _JUDGE_BLOCK)
+        part = _judge(
+            t, batch.x[b], batch.y[b], batch.v[b], batch.deflection[b, :, limited], batch.rate[b, :, limited],
+            n[b], k0[b], swap[b], unique, unique.index[b], position[b], rate[b], band[b], settling_limit_s,
+        )  # fmt: skip
+        for name, values in part.items():
+            judged[name].extend(values)
     rows = []
     for i, scenario in enumerate(scenarios):
         error = batch.error[i]
