@@ -108,7 +108,11 @@ def main() -> None:
             started = time.perf_counter() - t0
             with dask_client(address) as (client, where):
                 remote = run_sweep(spec, out / "loopback", client, scheduler=where)
+                # the same sweep again on the same workers: their designs and discretised loops are cached,
+                # what a long-lived cluster running sweep after sweep sees
+                again = run_sweep(spec, out / "loopback_again", client, scheduler=where)
         report(f"(b) sweep on {address}", remote, started)
+        report("    again, workers warm", again, 0.0)
 
 
 if __name__ == "__main__":

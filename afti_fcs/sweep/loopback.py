@@ -21,7 +21,7 @@ from pathlib import Path
 
 from distributed import Client
 
-from afti_fcs.sweep.runner import WORKER_ENV, SweepError
+from afti_fcs.sweep.runner import WORKER_ENV, WORKER_PRELOAD, SweepError
 
 _DASK = Path(sys.executable).with_name("dask")
 
@@ -61,6 +61,7 @@ def loopback_cluster(n_workers: int = 2, *, timeout_s: float = 60.0) -> Iterator
                 _process(
                     [str(_DASK), "worker", address, "--nthreads", "1", "--nworkers", "1", "--host", "127.0.0.1",
                      "--no-dashboard", "--dashboard-address", "127.0.0.1:0", "--death-timeout", "60s",
+                     "--preload", WORKER_PRELOAD,
                      "--name", f"loopback-{i}"],
                     tmp_dir / f"worker-{i}.log",
                     env,

@@ -25,6 +25,7 @@ with the chunks finished so far kept.
 
 from __future__ import annotations
 
+import importlib
 import logging
 import os
 import sys
@@ -65,6 +66,10 @@ WORKER_ENV = {
     "MALLOC_MMAP_THRESHOLD_": "33554432",
 }
 """Environment of the worker processes of a sweep's local cluster (and of :mod:`~afti_fcs.sweep.loopback`'s)."""
+
+
+WORKER_PRELOAD = "afti_fcs.sweep.runner"
+"""The module a sweep's workers import as they start (``dask worker --preload``): the simulator and its metrics."""
 
 
 class SweepError(AftiError):
@@ -154,6 +159,7 @@ def dask_client(scheduler: str | None = None, *, workers: int | None = None) -> 
             # a failed chunk reaches the user as one SweepError line; Dask's own tracebacks of it (and its
             # shutdown chatter) on stderr would bury that line
             silence_logs=logging.CRITICAL,
+            preload=[WORKER_PRELOAD],  # workers import the simulator as they start, not in their first chunk
         )
     with cluster, Client(cluster) as client:
         yield client, f"local ({n_workers} worker{'s' if n_workers != 1 else ''})"
@@ -199,6 +205,10 @@ def run_sweep(
     results.unlink(missing_ok=True)
     _write_spec(out_dir / SPEC_FILE, spec, chunk_size)
     todo = [c for c in chunks if not _chunk_path(chunk_dir, c).exists()]
+    if todo:
+        # a worker that did not preload the simulator (a cluster started elsewhere) imports it now, not
+        # inside its first chunk: ~1.5 s of imports that are start-up, not sweep
+        client.run(importlib.import_module, WORKER_PRELOAD)
     start = time.perf_counter()
     _fly(client, todo, chunk_dir, total=len(chunks), progress=progress)
     table = pa.concat_tables(
