@@ -28,7 +28,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from functools import cache
+from functools import cache, lru_cache
 
 import numpy as np
 
@@ -39,6 +39,7 @@ from afti_fcs.core.errors import SimulationError
 from afti_fcs.core.failures import FailureMode
 from afti_fcs.core.flight_conditions import load_flight_condition
 from afti_fcs.core.indices import N_AIRCRAFT_STATES, N_OUTPUTS, N_SURFACES, ModelKind, OutputVariant
+from afti_fcs.core.maneuvers import Command
 from afti_fcs.core.models import MEASUREMENT_MATRIX, design_plant, failure_mixing, mixing_matrix
 from afti_fcs.core.plant import ActuatorOrder, AircraftPlant, SurfaceLimits
 from afti_fcs.core.porter import PorterGains, design, zoh
@@ -298,20 +299,20 @@ class _Run:
         self.limits = opts.limits
         self.integration = opts.resolved_integration
         self.substeps = PlantStepper.LIMIT_CHECKS if self.integration is Integration.FINE else 1
-        self.failure = opts.failure
+        self.failure = failure = opts.failure  # a property that builds the mode: once
         T = case.parameters.sampling_time_s
         self.period_s = T
         self.n_samples = int(round(opts.duration_s / T)) + 1
         self.policy = opts.integrator_policy
         start_failed = case.kind is ModelKind.FAILED
-        self.start_failures = frozenset({opts.failure}) if start_failed else frozenset()
+        self.start_failures = frozenset({failure}) if start_failed else frozenset()
         gains = scenario.gains or thesis_gains(
-            case.flight_condition, case.maneuver, case.kind, opts.failure if start_failed else None
+            case.flight_condition, case.maneuver, case.kind, failure if start_failed else None
         )
         oracle = not start_failed and opts.failure_time_s is not None
         failed_gains = scenario.failed_gains
         if oracle and failed_gains is None:
-            failed_gains = thesis_gains(case.flight_condition, case.maneuver, ModelKind.FAILED, opts.failure)
+            failed_gains = thesis_gains(case.flight_condition, case.maneuver, ModelKind.FAILED, failure)
         for g in (gains, failed_gains):
             if isinstance(g, PredictiveGains):
                 raise SimulationError(
@@ -320,7 +321,7 @@ class _Run:
             if g is not None and g.parameters.sampling_time_s != T:
                 raise SimulationError(f"gains sampled at {g.parameters.sampling_time_s} s for a case sampled at {T} s")
         self.gains, self.failed_gains = gains, failed_gains
-        self.failed_mixing = _failure_mixing(opts.failure)
+        self.failed_mixing = _failure_mixing(failure)
         self.start_mixing = self.failed_mixing if start_failed else _HEALTHY_MIXING
         self._loops: dict[tuple[object, ...], _Loop] = {}
         # events: the period the surface fails in, the sample the gains swap at
@@ -563,8 +564,7 @@ def plan_batch(scenarios: Sequence[Scenario]) -> BatchPlan:
         if r.swap_sample is not None:
             r.loop(False, True, layout)
             r.loop(True, True, layout)
-    t = np.arange(N) * T
-    q_v = np.stack([_command_values(s.case, t) for s in scenarios])
+    q_v = np.stack([_command_values(s.case.command, N, T) for s in scenarios])
     q_sensor = np.zeros((S, N, _N_MEAS))
     quantised_rows, quantum = [], np.zeros((S, _N_MEAS))
     for i, r in enumerate(runs):
@@ -763,16 +763,19 @@ class _SharedLoops:
         self._of = [id(lp) for lp in loops]
         self._matrix = {id(lp): lp.transition for lp in loops}
         self._groups: list[tuple[np.ndarray, np.ndarray]] | None = None
+        self._worth_it: bool | None = None
 
     @property
     def worth_it(self) -> bool:
-        return len(self._of) >= self.GROUPING * len(set(self._of))
+        if self._worth_it is None:
+            self._worth_it = len(self._of) >= self.GROUPING * len(set(self._of))
+        return self._worth_it
 
     def move(self, i: int, loop: _Loop) -> None:
         """Run ``i`` flies ``loop`` from now on."""
         self._of[i] = id(loop)
         self._matrix[id(loop)] = loop.transition
-        self._groups = None
+        self._groups = self._worth_it = None
 
     def groups(self) -> list[tuple[np.ndarray, np.ndarray]]:
         """(rows, transition) for each loop flown now."""
@@ -821,10 +824,16 @@ def _events(sample: np.ndarray) -> dict[int, list[int]]:
     return out
 
 
-def _command_values(case: Case, t: np.ndarray) -> np.ndarray:
-    """v(t_k) of ``case`` at every t (N, 6): Command.value, for all samples at once."""
-    command = case.command
-    return np.asarray(command.magnitudes)[None, :] * command.profile(t)[:, None]
+@lru_cache(maxsize=256)
+def _command_values(command: Command, n_samples: int, period_s: float) -> np.ndarray:
+    """v(t_k) of ``command`` at t_k = k T, k < n_samples (N, 6): Command.value for all samples at once.
+
+    Cached: a sweep flies each case's command in hundreds of scenarios (read-only).
+    """
+    t = np.arange(n_samples) * period_s
+    out = np.asarray(command.magnitudes)[None, :] * command.profile(t)[:, None]
+    out.setflags(write=False)
+    return out
 
 
 def _swap_integrator(run: _Run, z: np.ndarray) -> np.ndarray:
@@ -836,8 +845,27 @@ def _swap_integrator(run: _Run, z: np.ndarray) -> np.ndarray:
             output_map = np.eye(N_OUTPUTS)
         else:
             output_map = run.failed_mixing.T @ _HEALTHY_MIXING
-        return np.linalg.lstsq(run.failed_gains.K1, output_map @ run.gains.K1 @ z, rcond=None)[0]
+        return _bumpless_map(run.gains, run.failed_gains, output_map.tobytes()) @ z
     return z.copy()
+
+
+_BUMPLESS: dict[tuple[int, int, bytes], tuple[PorterGains, PorterGains, np.ndarray]] = {}
+
+
+def _bumpless_map(old: PorterGains, new: PorterGains, output_map: bytes) -> np.ndarray:
+    """X with z_new = X z_old: the least-squares K1_new X = G K1_old of PorterController.reconfigure (G: output_map).
+
+    lstsq solves each column alike, so X z equals lstsq's solution for G K1_old z (to round-off).
+    """
+    key = (id(old), id(new), output_map)
+    hit = _BUMPLESS.get(key)
+    if hit is None or hit[0] is not old or hit[1] is not new:
+        G = np.frombuffer(output_map).reshape(N_OUTPUTS, N_OUTPUTS)
+        hit = (old, new, np.linalg.lstsq(new.K1, G @ old.K1, rcond=None)[0])
+        if len(_BUMPLESS) > 4096:  # a long-lived worker: keep the cache bounded
+            _BUMPLESS.clear()
+        _BUMPLESS[key] = hit
+    return hit[2]
 
 
 def _scalar_period(
