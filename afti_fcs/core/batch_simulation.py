@@ -33,7 +33,7 @@ from functools import cache, lru_cache
 import numpy as np
 
 from afti_fcs.core.cases import Case, load_case
-from afti_fcs.core.controller import SWAP_TIME_EPS, IntegratorPolicy, PredictiveGains
+from afti_fcs.core.controller import SWAP_TIME_EPS, IntegratorPolicy, PredictiveGains, swap_output_map
 from afti_fcs.core.disturbances import Disturbances
 from afti_fcs.core.errors import SimulationError
 from afti_fcs.core.failures import FailureMode
@@ -44,7 +44,7 @@ from afti_fcs.core.models import MEASUREMENT_MATRIX, design_plant, failure_mixin
 from afti_fcs.core.plant import ActuatorOrder, AircraftPlant, SurfaceLimits
 from afti_fcs.core.porter import PorterGains, design, zoh
 from afti_fcs.core.runs import default_duration_s
-from afti_fcs.core.sensors import load_sensor_noise
+from afti_fcs.core.sensors import load_sensor_noise, quantise
 from afti_fcs.core.simulation import (
     FAILURE_TIME_EPS,
     Integration,
@@ -58,7 +58,6 @@ from afti_fcs.core.simulation import (
 from afti_fcs.core.turbulence import N_GUSTS
 
 _N_MEAS = N_OUTPUTS + N_AIRCRAFT_STATES  # [y (6) | x1_dot (8)]
-_LIMIT_MARGIN = 1.0 - 1e-9  # PlantStepper._within_limits
 
 
 @dataclass(frozen=True)
@@ -640,8 +639,7 @@ def simulate_batch(scenarios: Sequence[Scenario] | BatchPlan) -> BatchResult:
             q = rec_q[:, k]  # s(k) is already in place: the previous period wrote it there
             for i in quantised_rows:  # the one nonlinear sensor effect: rounding to the quantum
                 raw = loops[i].sensed @ q[i]
-                step = np.where(quantum[i] > 0.0, quantum[i], 1.0)
-                q_sensor[i, k] += np.where(quantum[i] > 0.0, np.round(raw / step) * step, raw) - raw
+                q_sensor[i, k] += quantise(raw, quantum[i]) - raw
                 q[i, sensor_part] = q_sensor[i, k]
             if k == N - 1:
                 break
@@ -810,7 +808,7 @@ def _limit_checks(runs: list[_Run], loops: list[_Loop]) -> tuple[np.ndarray | No
         if lp.checks is not None:
             checks[i, : lp.checks.shape[0]] = lp.checks
             lim = _limits(r.fc_name)
-            per_point = np.hstack([lim.position_rad, lim.rate_rad_s]) * _LIMIT_MARGIN
+            per_point = np.hstack([lim.position_rad, lim.rate_rad_s]) * PlantStepper.LIMIT_MARGIN
             bounds[i, : lp.checks.shape[0]] = np.tile(per_point, lp.checks.shape[0] // (2 * N_SURFACES))
     return checks, bounds
 
@@ -841,11 +839,7 @@ def _swap_integrator(run: _Run, z: np.ndarray) -> np.ndarray:
     if run.policy is IntegratorPolicy.RESET:
         return np.zeros_like(z)
     if run.policy is IntegratorPolicy.BUMPLESS:
-        if run.failure.commandable:
-            output_map = np.eye(N_OUTPUTS)
-        else:
-            output_map = run.failed_mixing.T @ _HEALTHY_MIXING
-        return _bumpless_map(run.gains, run.failed_gains, output_map.tobytes()) @ z
+        return _bumpless_map(run.gains, run.failed_gains, swap_output_map(run.failure).tobytes()) @ z
     return z.copy()
 
 

@@ -43,6 +43,19 @@ class IntegratorPolicy(str, Enum):
     BUMPLESS = "bumpless"
 
 
+def swap_output_map(failure: FailureMode) -> np.ndarray:
+    """The healthy controller's outputs in the failed-model ones' terms (6 x 6), for a bumpless swap.
+
+    After a floating or stuck surface the failed mixing picks out the survivors,
+    so the map is that selection of the healthy mixing; a partial failure keeps
+    the same pseudo-controls (identity).
+    """
+    healthy = mixing_matrix(ModelKind.HEALTHY)
+    if failure.commandable:
+        return np.eye(healthy.shape[1])
+    return failure_mixing(failure).T @ healthy
+
+
 class PorterController:
     """Discrete PI controller u(kT) = (1/T)[K0 e(kT) + K1 z(kT)].
 
@@ -340,13 +353,7 @@ class ReconfigurableController:
     def reconfigure_now(self, t_s: float) -> None:
         """Swap to the failed-model gains before computing the sample at ``t_s``."""
         assert self.failed_gains is not None  # reconfiguration_due checked it
-        # the old outputs in the new ones' terms: the survivors picked out after a floating or stuck
-        # surface (the failed mixing is a selection), the same pseudo-controls after a partial failure
-        if self.failure.commandable:
-            output_map = np.eye(self._mix[ModelKind.HEALTHY].shape[1])
-        else:
-            output_map = self._mix[ModelKind.FAILED].T @ self._mix[ModelKind.HEALTHY]
-        self.law.reconfigure(self.failed_gains, self.policy, output_map)
+        self.law.reconfigure(self.failed_gains, self.policy, swap_output_map(self.failure))
         self.active = ModelKind.FAILED
         self.reconfigured_at_s = t_s
 

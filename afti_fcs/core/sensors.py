@@ -154,7 +154,8 @@ def load_sensor_noise(name: str = "default", directory: Path | None = None) -> S
     return read_sensor_noise(base / DISTURBANCES_FILE, name)
 
 
-def _quantise(value: np.ndarray, quantum: np.ndarray) -> np.ndarray:
+def quantise(value: np.ndarray, quantum: np.ndarray) -> np.ndarray:
+    """``value`` rounded to its channel's ``quantum`` (same units; 0: not quantised)."""
     q = np.where(quantum > 0.0, quantum, 1.0)
     return np.where(quantum > 0.0, np.round(value / q) * q, value)
 
@@ -216,6 +217,6 @@ class NoiseSource:
         if nz.is_off:
             return y.copy(), x1dot.copy()
         n = self.standard_normals(k0, y.shape[0])
-        y_meas = _quantise(y + nz.bias_y + nz.std_y * n[:, :N_OUTPUTS], nz.quantum_y)
-        x_meas = _quantise(x1dot + nz.bias_x1dot + nz.std_x1dot * n[:, N_OUTPUTS:], nz.quantum_x1dot)
+        y_meas = quantise(y + nz.bias_y + nz.std_y * n[:, :N_OUTPUTS], nz.quantum_y)
+        x_meas = quantise(x1dot + nz.bias_x1dot + nz.std_x1dot * n[:, N_OUTPUTS:], nz.quantum_x1dot)
         return y_meas, x_meas

@@ -355,6 +355,8 @@ class PlantStepper:
     """
 
     LIMIT_CHECKS = 4
+    LIMIT_MARGIN = 1.0 - 1e-9
+    """A surface within this fraction of a limit counts as on it (the exact step is then not trusted)."""
 
     def __init__(self, plant: AircraftPlant, method: Integration) -> None:
         self.plant = plant
@@ -385,7 +387,7 @@ class PlantStepper:
             return True
         d = self.plant.deflections(x)
         rate = (self.plant.A @ x + self.plant.B @ cmd)[self.plant.deflection_slice]
-        margin = 1.0 - 1e-9
+        margin = self.LIMIT_MARGIN
         return bool(
             np.all(np.abs(d) < limits.position_rad * margin) and np.all(np.abs(rate) < limits.rate_rad_s * margin)
         )

@@ -201,12 +201,7 @@ def case_delay_figure(
     fig, axes = plt.subplots(1, len(policies), figsize=(2.0 + 3.0 * len(policies), 1.2 + 0.22 * len(cases)),
                              squeeze=False, sharey=True)  # fmt: skip
     for ax, policy in zip(axes[0], policies):
-        grid = np.full((len(cases), len(delays)), np.nan)
-        for i, c in enumerate(cases):
-            for j, d in enumerate(delays):
-                if cells.get((policy, c, d)):
-                    grid[i, j] = VERDICTS.index(_cell_verdict(cells[(policy, c, d)]))
-        _draw_map(ax, grid, delays, cases, f"{failure}, {policy}")
+        _draw_map(ax, _verdict_grid(cells, policy, cases, delays), delays, cases, f"{failure}, {policy}")
         for i, c in enumerate(cases):
             e = edges.get((policy, c))
             if e is not None and e["d_star_s"] is not None:
@@ -224,6 +219,16 @@ def case_delay_figure(
     return path
 
 
+def _verdict_grid(cells: dict[tuple, list], policy: str, rows: list, delays: list[float]) -> np.ndarray:
+    """The verdict index of each (row, delay) cell of one policy's map; NaN where nothing was flown."""
+    grid = np.full((len(rows), len(delays)), np.nan)
+    for i, row in enumerate(rows):
+        for j, d in enumerate(delays):
+            if cells.get((policy, row, d)):
+                grid[i, j] = VERDICTS.index(_cell_verdict(cells[(policy, row, d)]))
+    return grid
+
+
 def instant_delay_figure(rows: list[dict[str, object]], path: Path, *, case: str, failure: str) -> Path:
     """Heat map failure instant x detection delay of one case, one panel per policy (cell: that one run's verdict)."""
     mine = [r for r in rows if r["case"] == case and r["failure"] == failure]
@@ -236,11 +241,7 @@ def instant_delay_figure(rows: list[dict[str, object]], path: Path, *, case: str
     fig, axes = plt.subplots(1, len(policies), figsize=(2.0 + 3.0 * len(policies), 1.6 + 0.25 * len(instants)),
                              squeeze=False, sharey=True)  # fmt: skip
     for ax, policy in zip(axes[0], policies):
-        grid = np.full((len(instants), len(delays)), np.nan)
-        for i, ft in enumerate(instants):
-            for j, d in enumerate(delays):
-                if cells.get((policy, ft, d)):
-                    grid[i, j] = VERDICTS.index(_cell_verdict(cells[(policy, ft, d)]))
+        grid = _verdict_grid(cells, policy, instants, delays)
         _draw_map(ax, grid, delays, [f"{ft:g} s" for ft in instants], f"{case}, {policy}")
     axes[0][0].set_ylabel("failure instant", fontsize=8)
     _legend(fig, False)

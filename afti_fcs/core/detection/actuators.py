@@ -135,7 +135,7 @@ class ActuatorModel:
     def _within_limits(self, x_act: np.ndarray, u: np.ndarray) -> bool:
         d = x_act[:N_SURFACES]
         rate = (self._A_act @ x_act + self._B_act @ u)[:N_SURFACES]
-        margin = 1.0 - 1e-9  # the plant stepper's
+        margin = PlantStepper.LIMIT_MARGIN
         return bool(
             np.all(np.abs(d) < self._position_rad * margin) and np.all(np.abs(rate) < self._rate_rad_s * margin)
         )
