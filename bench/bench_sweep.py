@@ -4,11 +4,13 @@ Prints figures, asserts nothing (issue 12's goals: at least 20,000 simulated
 scenario-seconds per wall second on this 2-core machine; 10,000 scenarios on a
 two-worker Dask cluster on loopback).
 
-(a) A sweep of a few thousand scenarios on the default local cluster (one
-    worker per core), beside the reference: ``simulate_case`` timed one by one
-    on a sample of the same scenarios, scaled to the sweep's scenario-seconds.
-(b) About 10,000 scenarios on ``dask scheduler`` + 2 ``dask worker`` processes
-    started by this script on 127.0.0.1.
+(a) About 10,000 scenarios on the default local cluster (one worker per
+    core), beside the reference: ``simulate_case`` timed one by one on a sample
+    of the same scenarios, scaled to the sweep's scenario-seconds. Then a
+    sweep of a few thousand, where the cluster's fixed costs (each worker's
+    first designs, the last chunks' imbalance) weigh three times as much.
+(b) The 10,000 on ``dask scheduler`` + 2 ``dask worker`` processes started by
+    this script on 127.0.0.1, on fresh workers and again on the same workers.
 
 Wall times are the sweep's own (first chunk handed out to results.parquet
 written); starting a cluster is shown apart. Run: ``.venv/bin/python
@@ -87,7 +89,7 @@ def main() -> None:
 
     with tempfile.TemporaryDirectory(prefix="bench-sweep-") as tmp:
         out = Path(tmp)
-        spec = few_thousand(args.quick)
+        spec = ten_thousand(args.quick)
         t0 = time.perf_counter()
         with dask_client() as (client, where):
             started = time.perf_counter() - t0
@@ -101,6 +103,11 @@ def main() -> None:
             f"scenario-s/s -> the sweep's {local.scenario_seconds:,.0f} scenario-s would take {estimate_s:,.0f} s "
             f"(x{estimate_s / local.wall_s:,.0f} the sweep's wall)"
         )
+        t0 = time.perf_counter()
+        with dask_client() as (client, where):
+            started = time.perf_counter() - t0
+            small = run_sweep(few_thousand(args.quick), out / "local_small", client, scheduler=where)
+        report("    a few thousand, fresh cluster", small, started)
 
         spec = ten_thousand(args.quick)
         t0 = time.perf_counter()

@@ -28,6 +28,7 @@ from __future__ import annotations
 import importlib
 import logging
 import os
+import pickle
 import sys
 import time
 import uuid
@@ -47,6 +48,7 @@ from afti_fcs.core.batch_simulation import simulate_batch
 from afti_fcs.core.errors import AftiError, ConfigError
 from afti_fcs.core.reconfiguration_envelope import batch_metrics
 from afti_fcs.sweep.spec import DEFAULT_CHUNK_SIZE, Chunk, SweepSpec, make_chunks
+from afti_fcs.sweep.task import fly_packed_chunk
 
 RESULTS_FILE = "results.parquet"
 SPEC_FILE = "sweep.yaml"
@@ -233,7 +235,16 @@ def _fly(client: Client, todo: list[Chunk], chunk_dir: Path, *, total: int, prog
     # keys named by chunk (readable on a dashboard) and by run: a key reused across runs could hand back a
     # previous run's result, or its cancellation, without flying the chunk
     run_id = uuid.uuid4().hex[:8]
-    futures = client.map(run_chunk, todo, key=[f"afti-sweep-{run_id}-{c.id}" for c in todo])
+    # each chunk goes as one pickle, to a function the scheduler can unpickle cheaply (see sweep.task)
+    futures = []
+    for worker, block in _blocks_per_worker(client, todo):
+        futures += client.map(
+            fly_packed_chunk,
+            [pickle.dumps(c) for c in block],
+            key=[f"afti-sweep-{run_id}-{c.id}" for c in block],
+            workers=worker,
+            allow_other_workers=worker is not None,
+        )
     chunk_of = {f.key: c for f, c in zip(futures, todo)}
     done = 0
     with tqdm(
@@ -261,6 +272,22 @@ def _fly(client: Client, todo: list[Chunk], chunk_dir: Path, *, total: int, prog
                 bar.update()
         finally:
             client.cancel(futures)
+
+
+def _blocks_per_worker(client: Client, todo: list[Chunk]) -> list[tuple[str | None, list[Chunk]]]:
+    """``todo`` in one contiguous block per worker, each block preferring its worker.
+
+    Neighbouring chunks fly the same cases, and a worker designs each case it
+    meets once: contiguous blocks halve the designs of a cold two-worker
+    cluster, where handing chunks out in turn makes every worker design every
+    case. The preference is loose (``allow_other_workers``): Dask still moves a
+    chunk to a worker that has run out of its own.
+    """
+    workers = sorted(client.scheduler_info(n_workers=-1)["workers"])
+    if len(workers) < 2:
+        return [(None, todo)]
+    bounds = [round(i * len(todo) / len(workers)) for i in range(len(workers) + 1)]
+    return [(w, todo[a:b]) for w, a, b in zip(workers, bounds, bounds[1:]) if b > a]
 
 
 def _chunk_path(chunk_dir: Path, chunk: Chunk) -> Path:

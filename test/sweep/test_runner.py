@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
+
 import pyarrow.parquet as pq
 import pytest
 import yaml
@@ -137,3 +140,25 @@ def test_a_worker_exception_ends_the_sweep_naming_the_chunk(tmp_path, inprocess_
     assert chunks[0].id in kept and bad.id not in kept
     monkeypatch.setattr(runner, "run_chunk", flown)
     assert _sweep(spec, tmp_path, inprocess_client).chunks_run == len(chunks) - len(kept)
+
+
+def test_the_task_module_imports_nothing_a_scheduler_would_have_to_load():
+    # a Dask scheduler unpickles the graph, so it imports the module of the function each task names: that
+    # module must not pull in the simulator (numpy, scipy, pyarrow), which cost a fresh cluster 1 s per sweep
+    code = "import sys, afti_fcs.sweep.task; print(sorted({'numpy', 'scipy', 'pyarrow'} & set(sys.modules)))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]"
+
+
+def test_each_worker_gets_one_contiguous_block_of_chunks():
+    # neighbouring chunks fly the same cases, and a worker designs each case it meets once
+    chunks = make_chunks(parse_spec(SMALL).points(), 1)
+
+    class TwoWorkers:
+        def scheduler_info(self, n_workers):
+            return {"workers": {"tcp://127.0.0.1:2": {}, "tcp://127.0.0.1:1": {}}}
+
+    blocks = runner._blocks_per_worker(TwoWorkers(), chunks)
+    assert [w for w, _ in blocks] == ["tcp://127.0.0.1:1", "tcp://127.0.0.1:2"]
+    assert [c for _, block in blocks for c in block] == chunks
+    assert [len(block) for _, block in blocks] == [4, 4]
