@@ -24,13 +24,10 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>
-  <!-- PyPI only (pinned in requirements.txt); rosdep's convention for pip keys. -->
-  <exec_depend>python3-mcap-pip</exec_depend>
-  <exec_depend>python3-mcap-ros2-support-pip</exec_depend>
-  <!-- sweeps (afti_fcs/sweep): Dask and its distributed scheduler, results in Parquet -->
-  <exec_depend>python3-dask-pip</exec_depend>
-  <exec_depend>python3-distributed-pip</exec_depend>
-  <exec_depend>python3-pyarrow-pip</exec_depend>
+  <!-- PyPI only. rosdep has a key for mcap-ros2-support (whose pip package brings mcap), none for
+       mcap itself, dask, distributed or pyarrow (ros/rosdistro rosdep/python.yaml, checked 2026-12):
+       those come from requirements.txt, and listing made-up keys would stop `rosdep install`. -->
+  <exec_depend>mcap-ros2-support</exec_depend>
   <!-- launch/afti_fcs.launch.py, on a full ROS 2 install (not in the PyPI set-up). -->
   <exec_depend>launch</exec_depend>
   <exec_depend>launch_ros</exec_depend>

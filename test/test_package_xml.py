@@ -16,15 +16,14 @@ KEYS = {
     "yaml": "python3-yaml",
     "matplotlib": "python3-matplotlib",
     "tqdm": "python3-tqdm",
-    "mcap": "python3-mcap-pip",
-    "mcap_ros2": "python3-mcap-ros2-support-pip",
+    "mcap": "mcap-ros2-support",  # rosdep's key installs the pip package mcap-ros2-support, which requires mcap
+    "mcap_ros2": "mcap-ros2-support",
     "pytest": "python3-pytest",
     "rosbags": "python3-rosbags-pip",
-    "dask": "python3-dask-pip",
-    "distributed": "python3-distributed-pip",
-    "pyarrow": "python3-pyarrow-pip",
     "psutil": "python3-psutil",
 }
+# PyPI packages with no rosdep key (ros/rosdistro rosdep/python.yaml, checked 2026-12): requirements.txt names them.
+NO_ROSDEP_KEY = {"dask": "dask[distributed]", "distributed": "dask[distributed]", "pyarrow": "pyarrow"}
 # Imported only by the tests' own helpers, or not a dependency at all.
 NOT_DEPENDENCIES = {"afti_fcs", "support", "config"}
 
@@ -46,9 +45,17 @@ def _depends(tag: str) -> set[str]:
 
 def test_run_dependencies_are_what_the_package_and_launch_file_import():
     imported = _imports("afti_fcs") | _imports("launch")
-    assert {KEYS.get(n, n) for n in imported} == _depends("exec_depend")
+    assert {KEYS.get(n, n) for n in imported - NO_ROSDEP_KEY.keys()} == _depends("exec_depend")
+
+
+def test_what_rosdep_cannot_install_is_in_requirements_txt():
+    imported = _imports("afti_fcs") | _imports("test")
+    lines = (ROOT / "requirements.txt").read_text(encoding="utf-8").splitlines()
+    required = {line.split("==")[0].strip() for line in lines if line.strip() and not line.startswith("#")}
+    assert {NO_ROSDEP_KEY[n] for n in imported & NO_ROSDEP_KEY.keys()} <= required
+    assert NO_ROSDEP_KEY.keys() <= imported, "a package in NO_ROSDEP_KEY that nothing imports"
 
 
 def test_test_dependencies_cover_what_the_tests_import():
-    needed = {KEYS.get(n, n) for n in _imports("test")}
+    needed = {KEYS.get(n, n) for n in _imports("test") - NO_ROSDEP_KEY.keys()}
     assert needed - _depends("exec_depend") == _depends("test_depend")
