@@ -14,7 +14,7 @@ scenario, for that one period only, so they are handled exactly as
 :func:`simulate` handles them: the period in which a surface fails (the plant
 changes mid-period) and, with Table 3-1 limits on, a period in which a surface
 touches a position or rate limit at one of the stepper's check points (there
-the stepper integrates the limited dynamics with RK45). Every other period is
+the stepper integrates the limited dynamics piecewise). Every other period is
 the vectorised linear step.
 
 Scope: the thesis' law (plain :class:`~afti_fcs.core.porter.PorterGains`; gains
@@ -676,7 +676,7 @@ def simulate_batch(scenarios: Sequence[Scenario] | BatchPlan) -> BatchResult:
                     s_next[i, :n] = _scalar_period(
                         r, failures, q[i, :n], lp.held @ q[i], lp.new @ q[i], k, q_gust[i, k], fails
                     )
-                except SimulationError as exc:  # RK45 gave up: this run ends, the batch goes on
+                except SimulationError as exc:  # the limited plant diverged: this run ends, the batch goes on
                     s_next[i] = np.nan
                     error[i] = str(exc)
                 if fails:

@@ -1,8 +1,9 @@
 """Sampled-data closed loop: continuous aircraft, zero-order hold, Porter's law at kT.
 
 Between samples the plant is advanced either by its exact ZOH discretisation
-(linear plant, scipy) or by a fine-step integrator (scipy ``solve_ivp``), which
-is needed once position/rate limits make the plant nonlinear. A failure can
+(linear plant, scipy) or, once position/rate limits make the plant nonlinear,
+piecewise: exact between the instants where a limit starts or stops acting
+(:mod:`~afti_fcs.core.limited_integration`). A failure can
 happen mid-run: the right tail floats free at the failure time (the state
 carries over), and the controller swaps to the failed-model gains at the first
 sample at or after failure time + detection delay.
@@ -16,7 +17,6 @@ from enum import Enum
 from typing import Protocol
 
 import numpy as np
-import scipy.integrate
 
 from afti_fcs.core.controller import IntegratorPolicy, ReconfigurableController
 from afti_fcs.core.disturbances import STILL_AIR, Disturbances
@@ -24,6 +24,7 @@ from afti_fcs.core.errors import ConfigError, DesignError, SimulationError, Unkn
 from afti_fcs.core.failures import FailureKind, FailureMode, failure_for_surface
 from afti_fcs.core.flight_conditions import FlightCondition
 from afti_fcs.core.indices import N_AIRCRAFT_STATES, ModelKind, OutputVariant, Surface
+from afti_fcs.core.limited_integration import integrate_limited
 from afti_fcs.core.models import control_names
 from afti_fcs.core.plant import ActuatorOrder, AircraftPlant, SurfaceLimits
 from afti_fcs.core.porter import PorterGains, zoh
@@ -349,9 +350,9 @@ class PlantStepper:
     limits make the plant nonlinear) takes the exact ZOH solution where it is
     valid, i.e. where no surface reaches a position or rate limit: it checks
     the exact solution at :data:`LIMIT_CHECKS` points across the step and,
-    only if a limit is touched, integrates that step with RK45 (rtol 1e-9) on
-    the limited dynamics. The result is the same trajectory as RK45 throughout
-    (to its tolerance) at a fraction of the cost, which the real-time plant needs.
+    only if a limit is touched, integrates that step on the limited dynamics
+    (:func:`~afti_fcs.core.limited_integration.integrate_limited`: exact
+    between switches, about 1-6 ms a period, which the real-time plant needs).
     """
 
     LIMIT_CHECKS = 4
@@ -404,7 +405,7 @@ class PlantStepper:
         return y
 
     def advance(self, x: np.ndarray, cmd: np.ndarray, t0: float, t1: float) -> np.ndarray:
-        """State at ``t1`` from ``x`` at ``t0`` with ``cmd`` held (exact ZOH, or RK45 where limits act)."""
+        """State at ``t1`` from ``x`` at ``t0`` with ``cmd`` held (exact ZOH; piecewise exact where limits act)."""
         dt = t1 - t0
         if dt <= 0.0:
             return x
@@ -415,90 +416,9 @@ class PlantStepper:
             return exact
         return self._integrate_limited(x, cmd, t0, t1)
 
-    def _limit_events(self, cmd: np.ndarray) -> list[Callable[..., float]]:
-        """Where the limited dynamics switch: a deflection reaching a stop, a drive reaching a rate limit.
-
-        Each event function is zero on the switch; ``kind`` says which: "stop"
-        (the deflection crossing onto a stop; ``stop`` = (state index,
-        deflection on the stop)), "leave" (the drive pole (a - d) of a surface
-        on that stop turning inward) or "rate" (the drive crossing +-rate
-        limit, either way).
-        """
-        limits = self.plant.limits
-        assert limits is not None  # only the limited plant integrates with RK45
-        first = self.plant.deflection_slice.start
-        A, drive_offset = self.plant.A, self.plant.B @ cmd
-        events = []
-        for i in range(limits.position_rad.size):
-            j = first + i
-            for sign in (1.0, -1.0):
-                if np.isfinite(limits.position_rad[i]):
-
-                    def reach(t: float, y: np.ndarray, cmd: np.ndarray, j: int = j, s: float = sign) -> float:
-                        return s * y[j] - limits.position_rad[j - first]
-
-                    reach.terminal, reach.direction, reach.kind = True, 1.0, "stop"
-                    reach.stop = (j, sign * limits.position_rad[i])
-                    events.append(reach)
-
-                    def leave(t: float, y: np.ndarray, cmd: np.ndarray, j: int = j, s: float = sign) -> float:
-                        return s * (A[j] @ y + drive_offset[j])  # the drive, positive into the stop
-
-                    leave.terminal, leave.direction, leave.kind = True, -1.0, "leave"
-                    leave.stop = reach.stop
-                    events.append(leave)
-                if np.isfinite(limits.rate_rad_s[i]):
-
-                    def saturate(t: float, y: np.ndarray, cmd: np.ndarray, j: int = j, s: float = sign) -> float:
-                        return s * (A[j] @ y + drive_offset[j]) - limits.rate_rad_s[j - first]
-
-                    saturate.terminal, saturate.direction, saturate.kind = True, 0.0, "rate"
-                    events.append(saturate)
-        return events
-
-    @staticmethod
-    def _armed(event: Callable[..., float], y: np.ndarray, cmd: np.ndarray) -> bool:
-        """Whether ``event`` can happen from ``y``: a stop reached from inside, left from on it; a rate any time."""
-        if event.kind == "rate":
-            return True
-        index, stop = event.stop
-        on_stop = np.sign(stop) * y[index] >= abs(stop)
-        return on_stop if event.kind == "leave" else not on_stop
-
     def _integrate_limited(self, x: np.ndarray, cmd: np.ndarray, t0: float, t1: float) -> np.ndarray:
-        """RK45 (rtol 1e-9) on the limited dynamics, restarted wherever they switch.
-
-        The limits switch a surface's rate: to zero on a stop (a jump), back to
-        its drive off a stop and to its no-load rate at saturation (kinks). RK45 steps across a switch at a
-        place that depends on its step sequence, so a perturbation of 1e-13 in
-        the state could move the result by 1e-8. Integrating up to each switch
-        (located by scipy's event root finder) and restarting there keeps every
-        segment smooth, so the result depends smoothly on the state and the
-        command; a deflection reaching a stop restarts exactly on it.
-        """
-        all_events = self._limit_events(cmd)
-        t, y = t0, x
-        while True:
-            # an event already at (or past) its switch at the start gets none this segment:
-            # scipy counts g = 0 at the start as a crossing
-            events = [e for e in all_events if abs(e(t, y, cmd)) > 1e-12 and self._armed(e, y, cmd)]
-            sol = scipy.integrate.solve_ivp(
-                self.plant.dynamics, (t, t1), y, args=(cmd,), method="RK45", rtol=1e-9, atol=1e-12, events=events
-            )
-            if not sol.success:
-                raise SimulationError(f"integration failed between {t0:.3f} s and {t1:.3f} s: {sol.message}")
-            if sol.status != 1:
-                return sol.y[:, -1]
-            hit = next(j for j, times in enumerate(sol.t_events) if len(times))
-            t, y = float(sol.t_events[hit][0]), sol.y_events[hit][0].copy()
-            if events[hit].kind == "stop":
-                # on the stop exactly, and so is a surface that reached its own at the same instant (the
-                # left and right halves of a symmetric maneuver do): the stop logic holds them there
-                for e in all_events:
-                    if e.kind == "stop" and abs(e(t, y, cmd)) <= 1e-12:
-                        y[e.stop[0]] = e.stop[1]
-            if t >= t1:
-                return y
+        """The limited dynamics, exactly: affine between the switches of the limits (:mod:`.limited_integration`)."""
+        return integrate_limited(self.plant, x, cmd, t0, t1)
 
     def advance_across_failure(
         self,

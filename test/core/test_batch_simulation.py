@@ -46,20 +46,11 @@ def perturbed(sc: Scenario):
     return simulate_case(replace(sc.case, command=command), sc.options)
 
 
-def assert_same_run(reference, batch, label: str, scenario: Scenario | None = None) -> None:
-    """Every signal within TOLERANCE of its largest value; the same floating surfaces and gains flown.
-
-    Where a signal misses TOLERANCE and ``scenario`` is given, the loop may be the cause: with
-    surfaces on their limits a high-gain loop can amplify round-off
-    (test_round_off_amplification_is_the_loops_not_the_batchs); then the
-    batch must stay within ten times that.
-    """
+def assert_same_run(reference, batch, label: str) -> None:
+    """Every signal within TOLERANCE of its largest value; the same floating surfaces and gains flown."""
     assert list(reference.active) == list(batch.active), f"{label}: gains flown differ"
     assert reference.reconfiguration_time_s == pytest.approx(batch.reconfiguration_time_s), label
     missed = {name: d for name, d in differences(reference, batch).items() if d > TOLERANCE}
-    if missed and scenario is not None:
-        spread = differences(reference, perturbed(scenario))
-        missed = {n: d for n, d in missed.items() if d > 10.0 * spread[n]}
     assert not missed, f"{label}: differ by {missed}"
 
 
@@ -67,7 +58,7 @@ def fly_both(scenarios: list[Scenario]) -> None:
     batch = simulate_batch(scenarios)
     for i, sc in enumerate(scenarios):
         label = f"{sc.case.flight_condition} {sc.case.maneuver} {sc.case.kind.value} {sc.options}"
-        assert_same_run(simulate_case(sc.case, sc.options), batch.result(i), label, sc if sc.options.limits else None)
+        assert_same_run(simulate_case(sc.case, sc.options), batch.result(i), label)
 
 
 @pytest.mark.parametrize("limits", [False, True], ids=["linear", "table_3_1_limits"])
@@ -185,10 +176,12 @@ def test_what_the_batch_does_not_fly_is_refused():
         simulate_batch([Scenario(case, SimulationOptions(duration_s=1.0), gains=predictive)])
 
 
-def test_round_off_amplification_is_the_loops_not_the_batchs():
-    # With a floating left flaperon, the integrator reset and both tails on their 25 deg stops, the
-    # 0.9M 9 g pull's loop amplifies a 1e-13 change of its command to ~6e-9 by t = 4.2 s: the
-    # scalar loop differs from itself by more than TOLERANCE there. The batch stays within that.
+def test_a_limited_loop_does_not_amplify_round_off():
+    # With a floating left flaperon, the integrator reset and both tails on their 25 deg stops, the 0.9M
+    # 9 g pull is the hardest limited run: with RK45 (rtol 1e-9) across the limits' switches a 1e-13
+    # change of its command moved it by 6e-9. Integrated exactly between switches, the loop keeps a
+    # perturbation at round-off, and the batch (its periods on the stops flown by the same stepper)
+    # equals the scalar loop within 1e-9
     case = load_case("0.9M", "g_command", "healthy")
     sc = Scenario.of(
         case,
@@ -199,7 +192,8 @@ def test_round_off_amplification_is_the_loops_not_the_batchs():
         integrator_policy=IntegratorPolicy.RESET,
     )
     reference = simulate_case(case, sc.options)
+    on_stop = np.abs(np.degrees(reference.deflection[:, [Surface.LEFT_TAIL, Surface.RIGHT_TAIL]])) >= 25.0 - 1e-9
+    assert on_stop.all(axis=1).sum() >= 10, "both tails on their stops for a while: the case this test is about"
     spread = differences(reference, perturbed(sc))
-    assert spread["u"] > TOLERANCE
-    batch = differences(reference, simulate_batch([sc]).result(0))
-    assert all(batch[n] <= max(TOLERANCE, 10.0 * spread[n]) for n in batch), batch
+    assert max(spread.values()) < TOLERANCE / 5, spread  # RK45: 6e-9, six times TOLERANCE
+    assert_same_run(reference, simulate_batch([sc]).result(0), "left flaperon floating, reset, tails on stops")
