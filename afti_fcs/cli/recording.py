@@ -90,6 +90,7 @@ def cmd_play(args: argparse.Namespace) -> int:
         topic_names=args.topics,
         wait_for_subscribers=args.wait_for_subscribers,
         wait_timeout_s=args.wait_timeout,
+        into_live_graph=args.into_live_graph,
     )
     return 0
 
@@ -111,6 +112,8 @@ def add_parsers(sub) -> None:
     p.add_argument("--wait-for-subscribers", type=int, default=0, metavar="N",
                    help="wait until every topic has N subscribers before starting (default 0)")  # fmt: skip
     p.add_argument("--wait-timeout", type=_positive, default=10.0, help="seconds to wait for subscribers/acks")
+    p.add_argument("--into-live-graph", action="store_true",
+                   help="publish the loop's inputs even where a live loop's node subscribes to them")  # fmt: skip
     p.set_defaults(func=cmd_play)
 
     p = sub.add_parser("compare", help="compare two runs (MCAP recordings or batch CSV): table and figures")

@@ -183,10 +183,15 @@ class PlantNode(AftiNode):
         self.started = False
         self.t_state = 0.0  # real time: run time of self.x
         self.late_samples = 0  # real time: sampling callbacks that came more than half a period late
+        self._sample_due_s = 0.0  # real time: run time the last sampling callback was due at
         self.k = 0  # real time: samples taken
         self.frame = 0  # real time, d > 0: index of the last frame boundary sampled
         # Real time, d > 0: segments (t0, t1, x at t0, command, x at t1) integrated ahead of the next sample.
         self._ahead: list[tuple[float, float, np.ndarray, np.ndarray, np.ndarray]] = []
+        # Real time, d > 0: (frame time, state there, CDR bytes) of the next frame's measurement, made
+        # with the segments integrated ahead, so the frame's callback publishes it before anything else.
+        self._prepared: tuple[float, np.ndarray, bytes] | None = None
+        self.prepared_measurements = 0  # frames whose measurement went out prepared
         self._deferred: tuple[bytes, bytes] | None = None  # lockstep: state, surfaces of the last step
 
         self.clock_pub = self.create_publisher(Clock, topics.CLOCK_NAME, topics.CLOCK_QOS)
@@ -467,11 +472,14 @@ class PlantNode(AftiNode):
 
     def _publish_measurement(self, stamp: int, k: int) -> None:
         """The measurement of sample k (its gust set), through the sensors' noise if any."""
-        y, x1dot = self.plant.measure(self.x)
+        self.measurement_pub.publish(self._measurement_bytes(stamp, k, self.x))
+
+    def _measurement_bytes(self, stamp: int, k: int, x: np.ndarray) -> bytes:
+        """The CDR measurement of sample k in state ``x``, with the plant's gust as it is now."""
+        y, x1dot = self.plant.measure(x)
         if self.sensors is not None:
             y, x1dot = self.sensors.corrupt(k, y, x1dot)
-        values = np.concatenate([outputs_to_si(y), states_to_si(x1dot)])
-        self.measurement_pub.publish(self.measurement_cdr.encode(stamp, values))
+        return self.measurement_cdr.encode(stamp, np.concatenate([outputs_to_si(y), states_to_si(x1dot)]))
 
     def _state_and_surfaces(self, stamp: int, t_s: float) -> tuple[bytes, bytes]:
         """The state and the surfaces at run time ``t_s``, with the command acting on them then (CDR bytes)."""
@@ -571,6 +579,7 @@ class PlantNode(AftiNode):
         where the next sample would report a timeout or apply a failure.
         """
         self._ahead.clear()
+        self._prepared = None
         t_next = (self.frame + 1) * self.sample_s
         if self.n_samples is not None:
             t_next = min(t_next, self.n_samples * self.period_s)
@@ -588,6 +597,23 @@ class PlantNode(AftiNode):
                 t, x = t1, x1
             if command is not None:
                 held = np.asarray(command, dtype=float)
+        # the chain ends at t_next, or at a command due within ON_TIME_TOLERANCE_S of it: the frame's state
+        if self._ahead and self._ahead[-1][1] >= t_next:
+            k = self._period_index(t_next)
+            gust, self.plant.gust = self.plant.gust, self.gusts.at(k)  # the gust sensed at t_next
+            try:
+                self._prepared = (t_next, x, self._measurement_bytes(self._stamp_of(t_next), k, x))
+            finally:
+                self.plant.gust = gust  # still the one acting until t_next
+
+    def _take_prepared(self, t_s: float) -> bytes | None:
+        """The measurement prepared for frame ``t_s``, if the segments it was made from are still to be taken."""
+        prepared, self._prepared = self._prepared, None
+        if prepared is None or prepared[0] != t_s or self.pending_failure is not None:
+            return None
+        if not self._ahead or self._ahead[-1][4] is not prepared[1]:
+            return None
+        return prepared[2]
 
     def _ahead_matches(self, t0: float, t1: float) -> bool:
         """The next segment integrated ahead is [t0, t1] from the current state with the held command."""
@@ -613,14 +639,28 @@ class PlantNode(AftiNode):
         t = self._sample_instant(now)
         if end is not None:
             t = min(t, end)
-        if self.k and now - self.k * self.sample_s > 0.5 * self.sample_s:
+        # the timer is due on the grid j T (its first call at T); one that comes half a period after its
+        # instant is late, and the next is due on the grid after the instant it came at
+        due = self._sample_due_s + self.sample_s
+        if now - due > 0.5 * self.sample_s:
             self.late_samples += 1
+        self._sample_due_s = due + np.floor((now - due) / self.sample_s) * self.sample_s if now > due else due
         self.k += 1
+        prepared = self._take_prepared(t)
+        if prepared is not None:
+            # first: the controller waits for it, and what follows reaches the same state (checked below)
+            self.measurement_pub.publish(prepared)
+        expected = self._ahead[-1][4] if prepared is not None else None
         self._advance_to(t)
         stamp = self._stamp_of(t)
         k = self._period_index(t)
         self.plant.gust = self.gusts.at(k)
-        self._publish_measurement(stamp, k)
+        if prepared is None:
+            self._publish_measurement(stamp, k)
+        elif self.x is expected:
+            self.prepared_measurements += 1
+        else:  # not expected: the segments are only prepared from where the state will be
+            self.get_logger().error(f"frame {t:.3f} s: the measurement prepared ahead was not the state reached")
         self.clock_pub.publish(Clock(clock=to_time(stamp)))
         self._publish_state_and_surfaces(stamp, t)
         if end is not None and t >= end - 1e-9:

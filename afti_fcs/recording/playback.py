@@ -7,6 +7,12 @@ profile for the afti topics); the serialized bytes are published as they are
 (no re-serialization), message i at wall time start + (log_time_i - log_time_0)
 / rate. Record -> play -> record therefore gives the same bytes per topic, in
 the same order.
+
+Playing into a live loop would fly the aircraft with recorded commands (or feed
+the controller recorded measurements): :func:`play` refuses to publish a
+topic that one of the loop's nodes subscribes to (:data:`LOOP_INPUTS`, read by
+:data:`LOOP_NODES`) unless ``into_live_graph`` is set, and, like every node,
+refuses to run under ``ROS_SECURITY_ENABLE=true``.
 """
 
 from __future__ import annotations
@@ -21,9 +27,22 @@ import yaml
 from afti_fcs.core.errors import AftiError
 from afti_fcs.recording.reader import Recording, message_class, open_recording
 from afti_fcs.wire import topics
+from afti_fcs.wire.startup import check_security
 from afti_fcs.wire.stop_signals import stop_on_signals
 
 _KNOWN = {t.name: t for t in topics.AFTI_TOPICS}
+
+LOOP_INPUTS: tuple[str, ...] = (
+    topics.MEASUREMENT.name, topics.ACTUATOR_COMMAND.name, topics.REFERENCE.name, topics.FAILURE.name,
+    topics.FAILURE_STATUS.name, topics.TICK.name, topics.RUN_START.name, topics.READY.name,
+    topics.DETECTION.name, topics.FDI_STATUS.name, topics.CLOCK_NAME,
+)  # fmt: skip
+"""Topics the loop's nodes act on: playing one of them into a live graph would steer the run."""
+LOOP_NODES: frozenset[str] = frozenset({*topics.CONTROL_NODES, topics.FDI_NODE, topics.STICK_NODE})
+"""The nodes of the loop (the recorder only listens)."""
+LIVE_GRAPH_WAIT_S = 1.0
+"""How long play looks for the loop's nodes before publishing (s): Fast DDS matches local participants in
+its first announcements, 100 ms apart."""
 
 
 class PlaybackError(AftiError):
@@ -92,6 +111,7 @@ def play(
     topic_names: Sequence[str] | None = None,
     wait_for_subscribers: int = 0,
     wait_timeout_s: float = 10.0,
+    into_live_graph: bool = False,
     args: list[str] | None = None,
     log=print,
 ) -> int:
@@ -106,9 +126,16 @@ def play(
     wait_for_subscribers : int
         Before starting, wait until every publisher has this many subscriptions
         (so a recorder that is starting catches the first message).
+    into_live_graph : bool
+        Publish the loop's inputs even where a node of a live loop subscribes to them.
 
     Raises
     ------
+    PlaybackError
+        A live loop's node subscribes to a topic to be played (and not ``into_live_graph``).
+    SecurityUnavailableError
+        ``ROS_SECURITY_ENABLE=true``: this Fast DDS cannot honour it.
+
     KeyboardInterrupt
         After SIGINT or SIGTERM, once the node is cleaned up (how many were played in its message).
     """
@@ -116,6 +143,7 @@ def play(
     from rclpy.node import Node
     from rclpy.signals import SignalHandlerOptions
 
+    check_security()
     if not rate > 0.0:
         raise PlaybackError(f"--rate must be > 0, found {rate!r}")
     rec = open_recording(path)
@@ -134,6 +162,8 @@ def play(
                 type_name = type_name or next(m.type_name for m in messages if m.topic == name)
                 depth = min(max(sum(1 for m in messages if m.topic == name), 1), 100000)
                 pubs[name] = node.create_publisher(message_class(type_name), name, _qos(name, metadata, depth))
+            if not into_live_graph:
+                _refuse_a_live_loop(node, [n for n in pubs if n in LOOP_INPUTS], stop)
             _wait_for_subscribers(pubs, wait_for_subscribers, wait_timeout_s, stop)
             played = _publish_on_time(pubs, messages, rate, stop)
             if not stop.is_set():
@@ -147,6 +177,26 @@ def play(
         raise KeyboardInterrupt(f"played {played} of {len(messages)} messages")
     log(f"played {played} messages on {len(pubs)} topics from {rec.path}")
     return played
+
+
+def _refuse_a_live_loop(node, names: list[str], stop: threading.Event) -> None:
+    """Raise PlaybackError if a node of :data:`LOOP_NODES` subscribes to one of ``names`` (looked for a while)."""
+    deadline = time.monotonic() + LIVE_GRAPH_WAIT_S
+    while names and not stop.is_set():
+        live = {
+            name: sorted({i.node_name for i in node.get_subscriptions_info_by_topic(name)} & LOOP_NODES)
+            for name in names
+        }
+        live = {name: nodes for name, nodes in live.items() if nodes}
+        if live:
+            what = "; ".join(f"{name} is read by {', '.join(nodes)}" for name, nodes in live.items())
+            raise PlaybackError(
+                f"refusing to play into a live graph ({what}): its commands would steer the run; "
+                "stop the graph, choose other --topics, or pass --into-live-graph"
+            )
+        if time.monotonic() >= deadline:
+            return
+        time.sleep(0.05)
 
 
 def _wait_for_subscribers(pubs: dict, count: int, timeout_s: float, stop: threading.Event) -> None:

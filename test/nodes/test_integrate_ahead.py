@@ -48,12 +48,15 @@ class _Clock:
         return int(self.wall["t"] * 1e9)
 
 
-def _fly(*, ahead: bool, delay_s: float) -> tuple[np.ndarray, list[bytes], list[bytes], int]:
-    """(final state, measurements, surfaces, segments taken from what was integrated ahead)."""
+def _fly(
+    *, ahead: bool, delay_s: float, weather: tuple[str, ...] = ()
+) -> tuple[np.ndarray, list[bytes], list[bytes], int, int, int]:
+    """(final state, measurements, surfaces, segments taken from what was integrated ahead, measurements
+    prepared, sampling callbacks counted late)."""
     from afti_fcs.nodes.plant_node import PlantNode
 
     params = ["flight_condition:=0.9M", "maneuver:=g_command", "mode:=realtime", f"computation_delay_s:={delay_s}",
-              "duration_s:=2.0", "use_failure_injector:=false"]  # fmt: skip
+              "duration_s:=2.0", "use_failure_injector:=false", *weather]  # fmt: skip
     args = ["--ros-args", *[arg for p in params for arg in ("-p", p)]]
     rclpy.init(args=args)
     node = None
@@ -89,7 +92,7 @@ def _fly(*, ahead: bool, delay_s: float) -> tuple[np.ndarray, list[bytes], list[
             # Large commands: the flaperon and tail rate limits act (RK45 steps inside the plant).
             command = np.radians(rng.uniform(-15, 15, size=7))
             node._on_command(joint_state(k * T_NS, SURFACE_NAMES, command))
-        return node.x.copy(), measurement.sent, surfaces.sent, len(hits)
+        return node.x.copy(), measurement.sent, surfaces.sent, len(hits), node.prepared_measurements, node.late_samples
     finally:
         if node is not None:
             node.destroy_node()
@@ -97,12 +100,19 @@ def _fly(*, ahead: bool, delay_s: float) -> tuple[np.ndarray, list[bytes], list[
 
 
 @pytest.mark.graph  # a node in this process: on the test's own domain
-@pytest.mark.parametrize("delay_s", [T, 0.012])
-def test_integrating_ahead_is_bit_for_bit_the_same(ros_environ, delay_s):
-    x_ahead, meas_ahead, surf_ahead, used = _fly(ahead=True, delay_s=delay_s)
-    x_plain, meas_plain, surf_plain, none = _fly(ahead=False, delay_s=delay_s)
-    # Every frame but the one with the failure came from the segments integrated ahead (2 per frame if d < T).
+@pytest.mark.parametrize(
+    ("delay_s", "weather"),
+    [(T, ()), (0.012, ()), (T, ("turbulence:=moderate", "sensor_noise:=default", "disturbance_seed:=3"))],
+    ids=["frame", "12ms", "frame-turbulence-noise"],
+)
+def test_integrating_ahead_is_bit_for_bit_the_same(ros_environ, delay_s, weather):
+    x_ahead, meas_ahead, surf_ahead, used, prepared, late = _fly(ahead=True, delay_s=delay_s, weather=weather)
+    x_plain, meas_plain, surf_plain, none, unprepared, _ = _fly(ahead=False, delay_s=delay_s, weather=weather)
+    assert late == 0  # every callback 0.1 ms after its frame
+    # Every frame but the one with the failure came from the segments integrated ahead (2 per frame if d < T),
+    # and its measurement was made then, sent first thing at the frame (the gust and noise of its sample).
     assert none == 0 and used >= (77 if delay_s == T else 150)
+    assert unprepared == 0 and prepared >= 77
     assert len(meas_ahead) == len(meas_plain) == 79
     np.testing.assert_array_equal(x_ahead, x_plain)
     assert meas_ahead == meas_plain  # the CDR bytes: every stamp and value
