@@ -236,9 +236,15 @@ def _snap(plant: AircraftPlant, z: np.ndarray, switch: _Switch) -> None:
 
 
 def _first_zero(w: np.ndarray, m: np.ndarray, za: np.ndarray, h: float) -> float:
-    """The instant in (0, h] at which g(tau) = w @ expm(m tau) za, negative at 0, reaches zero (Brent)."""
+    """The instant in [0, h] at which g(tau) = w @ expm(m tau) za, negative at 0 or soon after, reaches zero (Brent)."""
 
     def g(tau: float) -> float:
         return float(w @ (scipy.linalg.expm(m * tau) @ za))
 
-    return scipy.optimize.brentq(g, 0.0, h, xtol=1e-15, rtol=4 * np.finfo(float).eps)
+    lo = 0.0
+    if g(0.0) >= 0.0:
+        # a switch it sat on and moved away from (round-off above zero at 0), back across it within h
+        lo = next((tau for tau in np.linspace(0.0, h, 17)[1:-1] if g(tau) < 0.0), None)
+        if lo is None:
+            return 0.0  # never clearly below: it is crossing now
+    return scipy.optimize.brentq(g, lo, h, xtol=1e-15, rtol=4 * np.finfo(float).eps)

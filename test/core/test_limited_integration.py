@@ -98,3 +98,12 @@ def test_linear_where_no_limit_is_reached():
     m = np.zeros((n + 1, n + 1))
     m[:n, :n], m[:n, n] = plant.A, plant.B @ cmd
     np.testing.assert_allclose(x, (scipy.linalg.expm(m * T) @ np.append(np.zeros(n), 1.0))[:n], rtol=0, atol=1e-15)
+
+
+def test_a_switch_left_at_round_off_above_zero_is_found_when_crossed_again():
+    # g = x of an undamped oscillator leaving x = +1e-13 downwards: back across zero at t = pi, not at 0
+    from afti_fcs.core.limited_integration import _first_zero
+
+    m = np.array([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
+    za = np.array([1e-13, -1.0, 1.0])
+    assert _first_zero(np.array([1.0, 0.0, 0.0]), m, za, 4.0) == pytest.approx(np.pi, abs=1e-12)
