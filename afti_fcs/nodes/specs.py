@@ -307,7 +307,7 @@ RECORDER = NodeParameters(
                       high=10.0),
         ParameterSpec("history_depth", P.INTEGER, 1000, "subscription history depth", low=1, high=100000),
         ParameterSpec("compression", P.STRING, "none", "chunk compression", choices=("none", "zstd", "lz4")),
-        # rclpy 7.1's EventsExecutor fails on raw subscriptions, which the recorder is made of.
+        # rclpy 7.1's EventsExecutor fails on raw subscriptions whose callback takes the message info (the recorder's).
         EXECUTOR.but(default=EXECUTORS[0], choices=EXECUTORS[:1],
                      description="rclpy executor (the recorder needs raw subscriptions)"),
         _described(MODE, "", "lockstep or realtime ('': not said)"),
