@@ -40,9 +40,10 @@ LOOP_INPUTS: tuple[str, ...] = (
 """Topics the loop's nodes act on: playing one of them into a live graph would steer the run."""
 LOOP_NODES: frozenset[str] = frozenset({*topics.CONTROL_NODES, topics.FDI_NODE, topics.STICK_NODE})
 """The nodes of the loop (the recorder only listens)."""
-LIVE_GRAPH_WAIT_S = 1.0
-"""How long play looks for the loop's nodes before publishing (s): Fast DDS matches local participants in
-its first announcements, 100 ms apart."""
+LIVE_GRAPH_WAIT_S = 3.2
+"""How long play looks for the loop's nodes before publishing (s): Fast DDS announces a participant in a
+burst, then every 3 s, so two that miss each other's burst (a loaded machine) find each other up to 3 s later
+(1 s was too short in a loaded test run)."""
 
 
 class PlaybackError(AftiError):
