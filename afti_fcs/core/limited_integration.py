@@ -61,20 +61,19 @@ def _drive_rows(plant: AircraftPlant, offset: np.ndarray) -> np.ndarray:
     return np.hstack([plant.A[d], offset[d, None]])
 
 
-def regimes(plant: AircraftPlant, x: np.ndarray, cmd: np.ndarray) -> list[tuple[int, float]]:
-    """Each surface's (regime, sign) in state ``x`` under ``cmd``, as :meth:`AircraftPlant.dynamics` decides it."""
+def _regimes(plant: AircraftPlant, drive: np.ndarray, z: np.ndarray) -> list[tuple[int, float]]:
+    """Each surface's (regime, sign) at ``z`` = [x; 1], as :meth:`AircraftPlant.dynamics` decides it."""
     limits = plant.limits
     assert limits is not None
-    offset = plant.B @ cmd + plant.gust_matrix @ plant.gust
-    drive = plant.A[plant.deflection_slice] @ x + offset[plant.deflection_slice]
-    d = plant.deflections(x)
+    drives = drive @ z
+    d = plant.deflections(z[:-1])
     out = []
-    for i in range(drive.size):
-        rate = float(np.clip(drive[i], -limits.rate_rad_s[i], limits.rate_rad_s[i]))
+    for i in range(drives.size):
+        rate = float(np.clip(drives[i], -limits.rate_rad_s[i], limits.rate_rad_s[i]))
         if (d[i] >= limits.position_rad[i] and rate > 0.0) or (d[i] <= -limits.position_rad[i] and rate < 0.0):
             out.append((ON_STOP, np.sign(rate)))
-        elif abs(drive[i]) > limits.rate_rad_s[i]:
-            out.append((SATURATED, np.sign(drive[i])))
+        elif abs(drives[i]) > limits.rate_rad_s[i]:
+            out.append((SATURATED, np.sign(drives[i])))
         else:
             out.append((FREE, 0.0))
     return out
@@ -149,7 +148,7 @@ def integrate_limited(plant: AircraftPlant, x: np.ndarray, cmd: np.ndarray, t0: 
     drive = _drive_rows(plant, offset)
     t = t0
     z = np.append(np.asarray(x, dtype=float), 1.0)
-    modes = regimes(plant, z[:n], cmd)
+    modes = _regimes(plant, drive, z)
     for _ in range(_MAX_PIECES):
         span = t1 - t
         if span <= 0.0:
@@ -177,7 +176,7 @@ def integrate_limited(plant: AircraftPlant, x: np.ndarray, cmd: np.ndarray, t0: 
         if not np.all(np.isfinite(z)):
             break
         fired = switches[k]
-        modes = regimes(plant, z[:n], cmd)
+        modes = _regimes(plant, drive, z)
         modes[fired.surface] = (fired.regime, fired.sign)
         if fired.regime == ON_STOP:
             _snap(plant, z, fired)

@@ -606,14 +606,14 @@ class PlantNode(AftiNode):
             finally:
                 self.plant.gust = gust  # still the one acting until t_next
 
-    def _take_prepared(self, t_s: float) -> bytes | None:
-        """The measurement prepared for frame ``t_s``, if the segments it was made from are still to be taken."""
+    def _take_prepared(self, t_s: float) -> tuple[bytes, np.ndarray] | None:
+        """(CDR bytes, state) of the measurement prepared for frame ``t_s``, if its segments are still to be taken."""
         prepared, self._prepared = self._prepared, None
         if prepared is None or prepared[0] != t_s or self.pending_failure is not None:
             return None
         if not self._ahead or self._ahead[-1][4] is not prepared[1]:
             return None
-        return prepared[2]
+        return prepared[2], prepared[1]
 
     def _ahead_matches(self, t0: float, t1: float) -> bool:
         """The next segment integrated ahead is [t0, t1] from the current state with the held command."""
@@ -649,15 +649,14 @@ class PlantNode(AftiNode):
         prepared = self._take_prepared(t)
         if prepared is not None:
             # first: the controller waits for it, and what follows reaches the same state (checked below)
-            self.measurement_pub.publish(prepared)
-        expected = self._ahead[-1][4] if prepared is not None else None
+            self.measurement_pub.publish(prepared[0])
         self._advance_to(t)
         stamp = self._stamp_of(t)
         k = self._period_index(t)
         self.plant.gust = self.gusts.at(k)
         if prepared is None:
             self._publish_measurement(stamp, k)
-        elif self.x is expected:
+        elif self.x is prepared[1]:
             self.prepared_measurements += 1
         else:  # not expected: the segments are only prepared from where the state will be
             self.get_logger().error(f"frame {t:.3f} s: the measurement prepared ahead was not the state reached")
