@@ -63,8 +63,8 @@ def _predictor_designs() -> dict[str, object]:
     return {c.case_id: design_for_delay(c, T) for c in CASES}
 
 
-def _fly(case, gains, delay_s: float):
-    options = SimulationOptions(duration_s=default_duration_s(case.command), computation_delay_s=delay_s)
+def _fly(case, gains, delay_s: float, *, limits: bool = False):
+    options = SimulationOptions(duration_s=default_duration_s(case.command), computation_delay_s=delay_s, limits=limits)
     fc = load_flight_condition(case.flight_condition)
     return simulate(fc, case.command.value, gains, kind=case.kind, options=options, variant=case.variant)
 
@@ -302,6 +302,25 @@ def test_predictor_tracks_within_ten_percent_of_the_delay_free_settling_time():
         assert flown.rate_fraction <= max(1.0, 1.05 * thesis.rate_fraction), case.case_id
     # 0.3M lateral translation: the delay range [T, 1.5 T] caps its weights at 1.33 (sigma up to 3.3)
     assert outside == ["0.3M_lateral_translation_healthy", "0.3M_lateral_translation_failed"]
+
+
+@pytest.mark.parametrize("case_id", ["0.9M_g_command_healthy", "1.6M_roll_healthy", "0.3M_lateral_translation_healthy"])
+def test_the_linear_predictor_tracks_with_the_table_3_1_limits_as_the_delay_free_loop(case_id):
+    """The predictor's actuator model is linear; with the limits on, the surfaces it predicts can saturate.
+
+    In the thesis maneuvers that costs little: the rate-limited cases (a 9 g ramp, 308 deg/s roll, the
+    0.3M translation whose weights are capped most) keep their integrated tracking error within 1.4 times
+    the delay-free thesis loop's (all 28 healthy cases: 0.37..1.36) and their peak deflections within 1 deg.
+    """
+    case = next(c for c in CASES if c.case_id == case_id)
+    thesis = _fly(case, design_case(case).gains, 0.0, limits=True)
+    flown = _fly(case, _predictor_designs()[case_id].gains, T, limits=True)
+    assert np.all(np.isfinite(flown.x))
+    iae_thesis, iae_flown = (np.abs(r.e).sum(axis=0) * T for r in (thesis, flown))
+    tracked = iae_thesis > 1e-3  # outputs commanded or disturbed: the others' errors are round-off
+    assert np.all(iae_flown[tracked] <= 1.4 * iae_thesis[tracked])
+    peak = [np.degrees(np.abs(r.deflection[:, : N_SURFACES - 1]).max()) for r in (thesis, flown)]
+    assert abs(peak[1] - peak[0]) < 1.0
 
 
 # -- the failure before its detection -----------------------------------------------------------------
