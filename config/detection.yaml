@@ -3,9 +3,10 @@
 #
 # Both methods run on the same exact models (hypotheses.py): the sampled aircraft, the discrete Dryden
 # shaping filter as states, R from the sensor profile, the deflections known from the commands through
-# the detector's own actuator model (no surface sensors). On healthy data the healthy filter's
-# normalised innovation squared averages 14.2 for 14 measurements (8 runs, 0.9M, moderate turbulence,
-# tactical IMU), so the likelihoods below are the data's, not a guess.
+# the detector's own actuator model (surface position sensors only where the user says the aircraft
+# has them: make_detector(surface_sensors=True), six more rows of the measurement). On healthy data
+# the healthy filter's normalised innovation squared averages 14.2 for 14 measurements (8 runs, 0.9M,
+# moderate turbulence, tactical IMU), so the likelihoods below are the data's, not a guess.
 #
 # Default: glr, chosen by the study (/tmp script, not in the repo): the seven thesis maneuvers, moderate
 # turbulence, tactical IMU, no reconfiguration before the declaration. At 0.9M: 350 healthy runs, 210 with
@@ -44,6 +45,16 @@ glr:
   # seconds), declare the leading kind after 5 samples (0.1 s), with its lower confidence. Both kinds
   # mean the same to the controller: the surface cannot be moved.
   kind_wait_samples: 5
+  # Losses of effectiveness nu = 1 - e a partial failure is tested at: its statistic is the largest of
+  # these simple likelihood ratios, so each counts in the bound above (20 failures + 3 more grid losses
+  # for each of the 7 partial ones = 41 tests: 41 n e^-h = 2.8e-7 per 10 s run at h = 25). One loss
+  # (0.5, the first choice) isolates a partial failure only near it: at 80 % effectiveness (nu = 0.2)
+  # its own statistic is negative, and at 0.9M g-command a tail was taken for a flaperon stuck, a
+  # flaperon for a tail, the rudder for the canard. Between neighbouring losses g1 < g2 a true loss keeps
+  # at least 4 g1 g2 / (g1 + g2)^2 of its best statistic: 82 % from 0.1 to 0.25, 89 % to 0.5, 96 % to
+  # 0.75, 98 % to floating (nu = 1). A loss below 0.1 (a surface at 90 % or more) is seen late or not at
+  # all. At the declaration the loss is estimated (a / b) and the detection names that effectiveness.
+  partial_losses: [0.1, 0.25, 0.5, 0.75]
 
 mmae:
   # Lower bound of every probability (so a ruled-out hypothesis can come back). With restarts from the

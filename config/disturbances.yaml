@@ -85,6 +85,16 @@ sensors:
   # INS velocity blended with air data; the INS part scatters by only VRW sqrt(T) = 1.5e-4 ft/s
   # from sample to sample, so 0.01 ft/s leaves room for the air-data blend. No quantisation (the
   # IMU's digital words resolve far below these levels). Biases zero.
+  #
+  # Surface position sensors ("surfaces", rad; read only where the aircraft is said to have them:
+  # the detector's surface_sensors option). Reasoning, no source found: each surface's position
+  # transducer (an LVDT/RVDT at the hinge) is digitised by a 12-bit converter over the surface's
+  # full travel of Table 3-1: tails +/-25 deg -> 50/4096 deg = 2.131e-4 rad; flaperons +/-20 deg ->
+  # 1.704e-4 rad; rudder +/-30 deg -> 2.557e-4 rad; canards +/-27 deg -> 2.301e-4 rad. The white
+  # noise std 0.05 deg = 8.727e-4 rad (about four steps) allows for demodulator noise and linkage
+  # play. The same in every profile but "off": the sensor is the surface's, not the IMU's.
+  # A surface sensor reads the surface: a stuck one its frozen deflection, a floating one the
+  # deflection the thesis' model gives it (afti_fcs/core/plant.py AircraftPlant.sensed_surfaces).
   default:
     y:
       u: {std: 0.01, bias: 0.0, quantum: 0.0}
@@ -102,6 +112,13 @@ sensors:
       beta_dot: {std: 2.581e-4, bias: 0.0, quantum: 0.0}
       p_dot: {std: 3.636e-3, bias: 0.0, quantum: 0.0}
       r_dot: {std: 3.636e-3, bias: 0.0, quantum: 0.0}
+    surfaces:
+      left_tail: {std: 8.727e-4, bias: 0.0, quantum: 2.131e-4}
+      right_tail: {std: 8.727e-4, bias: 0.0, quantum: 2.131e-4}
+      left_flaperon: {std: 8.727e-4, bias: 0.0, quantum: 1.704e-4}
+      right_flaperon: {std: 8.727e-4, bias: 0.0, quantum: 1.704e-4}
+      rudder: {std: 8.727e-4, bias: 0.0, quantum: 2.557e-4}
+      canard: {std: 8.727e-4, bias: 0.0, quantum: 2.301e-4}
   mems:
     y:
       u: {std: 1.0, bias: 0.0, quantum: 0.1055}
@@ -119,6 +136,13 @@ sensors:
       beta_dot: {std: 3.81e-3, bias: 0.0, quantum: 0.0}
       p_dot: {std: 3.455e-2, bias: 0.0, quantum: 0.0}
       r_dot: {std: 3.455e-2, bias: 0.0, quantum: 0.0}
+    surfaces:
+      left_tail: {std: 8.727e-4, bias: 0.0, quantum: 2.131e-4}
+      right_tail: {std: 8.727e-4, bias: 0.0, quantum: 2.131e-4}
+      left_flaperon: {std: 8.727e-4, bias: 0.0, quantum: 1.704e-4}
+      right_flaperon: {std: 8.727e-4, bias: 0.0, quantum: 1.704e-4}
+      rudder: {std: 8.727e-4, bias: 0.0, quantum: 2.557e-4}
+      canard: {std: 8.727e-4, bias: 0.0, quantum: 2.301e-4}
   "off":   # quoted: a bare off is the boolean false in YAML 1.1
     y:
       u: {std: 0.0, bias: 0.0, quantum: 0.0}
@@ -136,3 +160,10 @@ sensors:
       beta_dot: {std: 0.0, bias: 0.0, quantum: 0.0}
       p_dot: {std: 0.0, bias: 0.0, quantum: 0.0}
       r_dot: {std: 0.0, bias: 0.0, quantum: 0.0}
+    surfaces:
+      left_tail: {std: 0.0, bias: 0.0, quantum: 0.0}
+      right_tail: {std: 0.0, bias: 0.0, quantum: 0.0}
+      left_flaperon: {std: 0.0, bias: 0.0, quantum: 0.0}
+      right_flaperon: {std: 0.0, bias: 0.0, quantum: 0.0}
+      rudder: {std: 0.0, bias: 0.0, quantum: 0.0}
+      canard: {std: 0.0, bias: 0.0, quantum: 0.0}

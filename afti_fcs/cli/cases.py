@@ -224,7 +224,8 @@ def cmd_fdi_study(args: argparse.Namespace) -> int:
             print(f"\r{done}/{total} runs", end="\n" if done == total else "", flush=True)
 
     summary, outcomes = fdi_study(quick=args.quick, method=args.method, flight_conditions=conditions,
-                                  workers=args.workers, progress=progress)  # fmt: skip
+                                  workers=args.workers, progress=progress,
+                                  surface_sensors=args.surface_sensors)  # fmt: skip
     path = write_fdi_report(summary, outcomes, Path(args.out))
     if args.json:
         print(json.dumps({k: v for k, v in summary.items() if k != "cases"} | {"cases": summary["cases"]}, indent=1))
@@ -315,12 +316,15 @@ def add_parsers(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("fdi-study", help="failure detection with noise and turbulence: false alarms, latency")
     p.add_argument("--out", default="out/fdi_study", help="output directory")
     p.add_argument("--quick", action="store_true",
-                   help="4 failures at 2 instants and 112 healthy runs (a few minutes on 2 cores); "
+                   help="5 failures (one partial) at 2 instants and 112 healthy runs (a few minutes on 2 cores); "
                         "default: every failure kind, 3 instants, 1008 healthy runs")  # fmt: skip
     p.add_argument("--method", default="default", help="detector: default, mmae or glr (afti_fcs.core.detection)")
     p.add_argument("--flight-conditions", default="all", metavar="LIST",
                    help=f"comma-separated, of {', '.join(FLIGHT_CONDITIONS)} (default all)")  # fmt: skip
     p.add_argument("--workers", type=int, default=None, help="processes (default: one per core)")
+    p.add_argument("--surface-sensors", action="store_true",
+                   help="the detector also reads position sensors on the six surfaces (default: analytical "
+                        "redundancy alone, from the measurement and its own commands)")  # fmt: skip
     p.add_argument("--json", action="store_true", help="print the summary JSON (also in DIR/fdi_study.json)")
     p.set_defaults(func=cmd_fdi_study)
 

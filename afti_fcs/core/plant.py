@@ -186,6 +186,21 @@ class AircraftPlant:
         """Physical deflections (rad; thrust dT) in state ``x``."""
         return x[..., self.deflection_slice]
 
+    def sensed_surfaces(self, x: np.ndarray) -> np.ndarray:
+        """What position sensors at the six surfaces' hinges read in state ``x`` (rad), before noise.
+
+        A working, partial or stuck surface reads its deflection (a stuck one's is frozen).
+        A floating one reads 0, its trim deflection: the thesis' floating tail makes no force
+        or moment *perturbation* (its column of B is zeroed, A kept, Eq. 2-41), which in the
+        linear model is exactly a tail held at trim. A physically free tail would trail at
+        its zero-hinge-moment angle, moving with alpha and q; that needs hinge-moment
+        derivatives the thesis does not give (docs/modelling_decisions.md).
+        """
+        d = np.array(self.deflections(x)[: Surface.THRUST], dtype=float)  # thrust has no position
+        for s in self.floating:
+            d[int(s)] = 0.0
+        return d
+
     def dynamics(self, t: float, x: np.ndarray, command: np.ndarray) -> np.ndarray:
         """State derivative for the physical surface ``command`` (rad; thrust dT).
 

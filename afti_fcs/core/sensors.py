@@ -1,4 +1,7 @@
-"""Sensor noise on what the flight computer measures: y (6 outputs) and x1_dot (8 state rates).
+"""Sensor noise on what the flight computer measures: y, x1_dot and the surface positions.
+
+y has 6 outputs, x1_dot 8 state rates; the six surface position sensors are read only
+where the aircraft is said to have them.
 
 Each channel gets white Gaussian noise of its own standard deviation, an optional
 constant bias and, where the sensor is digitised, quantisation to a step ``quantum``
@@ -17,7 +20,9 @@ block ``k // BLOCK_SAMPLES``, drawn from
 ``numpy.random.Generator(PCG64(SeedSequence(seed, spawn_key=(2, b))))`` as a
 (BLOCK_SAMPLES, 14) array of standard normals (6 for y, then 8 for x1_dot). Samples can
 be asked for in any order, one at a time or in batches, with the same result; the
-turbulence streams (spawn keys starting with 1) are independent of these.
+turbulence streams (spawn keys starting with 1) are independent of these. The surface
+position sensors have their own stream (spawn key (3, b), (BLOCK_SAMPLES, 6) per block),
+so switching them on leaves every other number of a run unchanged.
 """
 
 from __future__ import annotations
@@ -32,7 +37,7 @@ import numpy as np
 
 from afti_fcs.core.data_files import config_dir, get_float, get_section, load_yaml
 from afti_fcs.core.errors import ConfigError, UnknownNameError
-from afti_fcs.core.indices import N_AIRCRAFT_STATES, N_OUTPUTS
+from afti_fcs.core.indices import N_AIRCRAFT_STATES, N_OUTPUTS, Surface
 from afti_fcs.core.models import OUTPUT_NAMES, STATE_NAMES
 
 DISTURBANCES_FILE = "disturbances.yaml"
@@ -41,10 +46,15 @@ Y_NAMES: tuple[str, ...] = OUTPUT_NAMES
 X1DOT_NAMES: tuple[str, ...] = tuple(f"{s}_dot" for s in STATE_NAMES)
 """Keys of the x1_dot channels: theta_dot, u_dot, alpha_dot, q_dot, phi_dot, beta_dot, p_dot, r_dot."""
 
+SURFACE_SENSOR_NAMES: tuple[str, ...] = tuple(s.label for s in Surface if s is not Surface.THRUST)
+"""Keys of the surface position channels: the six surfaces of Figure 2-2 (thrust has no position)."""
+N_SURFACE_SENSORS = len(SURFACE_SENSOR_NAMES)
+
 BLOCK_SAMPLES = 1024
 """Samples of noise drawn per random block."""
 
 _STREAM = 2  # first spawn-key entry of the sensor-noise stream (turbulence.py uses 1)
+_SURFACE_STREAM = 3  # the surface position sensors' stream
 _N_CHANNELS = N_OUTPUTS + N_AIRCRAFT_STATES
 
 
@@ -68,6 +78,9 @@ class SensorNoise:
         Shape (6,), thesis units of y (ft/s, g, rad/s); quantum 0 = not quantised.
     std_x1dot, bias_x1dot, quantum_x1dot : numpy.ndarray
         Shape (8,), units of the state rates (rad/s, ft/s^2, rad/s^2).
+    std_surface, bias_surface, quantum_surface : numpy.ndarray
+        Shape (6,), rad: the surface position sensors of :data:`SURFACE_SENSOR_NAMES`
+        (zero, perfect, where a profile has no ``surfaces`` section).
     name : str
         Profile name, e.g. ``"default"``.
 
@@ -80,6 +93,9 @@ class SensorNoise:
     bias_x1dot: np.ndarray = field(default_factory=lambda: np.zeros(N_AIRCRAFT_STATES))
     quantum_y: np.ndarray = field(default_factory=lambda: np.zeros(N_OUTPUTS))
     quantum_x1dot: np.ndarray = field(default_factory=lambda: np.zeros(N_AIRCRAFT_STATES))
+    std_surface: np.ndarray = field(default_factory=lambda: np.zeros(N_SURFACE_SENSORS))
+    bias_surface: np.ndarray = field(default_factory=lambda: np.zeros(N_SURFACE_SENSORS))
+    quantum_surface: np.ndarray = field(default_factory=lambda: np.zeros(N_SURFACE_SENSORS))
     name: str = "custom"
 
     def __post_init__(self) -> None:
@@ -90,6 +106,9 @@ class SensorNoise:
             ("std_x1dot", N_AIRCRAFT_STATES),
             ("bias_x1dot", N_AIRCRAFT_STATES),
             ("quantum_x1dot", N_AIRCRAFT_STATES),
+            ("std_surface", N_SURFACE_SENSORS),
+            ("bias_surface", N_SURFACE_SENSORS),
+            ("quantum_surface", N_SURFACE_SENSORS),
         ):
             arr = _vector(getattr(self, attr), attr, n)
             if not attr.startswith("bias") and np.any(arr < 0.0):
@@ -106,8 +125,11 @@ class SensorNoise:
         """True if this profile changes nothing."""
         return not any(
             np.any(a != 0.0)
-            for a in (self.std_y, self.bias_y, self.quantum_y, self.std_x1dot, self.bias_x1dot, self.quantum_x1dot)
-        )
+            for a in (
+                self.std_y, self.bias_y, self.quantum_y, self.std_x1dot, self.bias_x1dot, self.quantum_x1dot,
+                self.std_surface, self.bias_surface, self.quantum_surface,
+            )
+        )  # fmt: skip
 
 
 def _channels(section: Mapping[str, Any], names: tuple[str, ...], where: str) -> dict[str, np.ndarray]:
@@ -136,6 +158,12 @@ def read_sensor_noise(path: Path, name: str) -> SensorNoise:
     profile = get_section(sensors, name, f"{path}: sensors")
     y = _channels(get_section(profile, "y", where), Y_NAMES, f"{where}.y")
     xd = _channels(get_section(profile, "x1dot", where), X1DOT_NAMES, f"{where}.x1dot")
+    surfaces = {"std": 0.0, "bias": 0.0, "quantum": 0.0}
+    if "surfaces" in profile:
+        surfaces = _channels(get_section(profile, "surfaces", where), SURFACE_SENSOR_NAMES, f"{where}.surfaces")
+    extra = sorted(set(profile) - {"y", "x1dot", "surfaces"})
+    if extra:
+        raise ConfigError(f"{where}: unknown section(s) {', '.join(map(str, extra))}; expected y, x1dot, surfaces")
     return SensorNoise(
         std_y=y["std"],
         std_x1dot=xd["std"],
@@ -143,6 +171,9 @@ def read_sensor_noise(path: Path, name: str) -> SensorNoise:
         bias_x1dot=xd["bias"],
         quantum_y=y["quantum"],
         quantum_x1dot=xd["quantum"],
+        std_surface=surfaces["std"],
+        bias_surface=surfaces["bias"],
+        quantum_surface=surfaces["quantum"],
         name=name,
     )
 
@@ -176,28 +207,40 @@ class NoiseSource:
             raise ConfigError(f"sensor-noise seed must be an integer >= 0, found {seed!r}")
         self.noise = noise
         self.seed = int(seed)
-        self._cached: tuple[int, np.ndarray] | None = None
+        self._cached: dict[int, tuple[int, np.ndarray]] = {}
 
-    def _block(self, b: int) -> np.ndarray:
-        if self._cached is None or self._cached[0] != b:
-            seq = np.random.SeedSequence(self.seed, spawn_key=(_STREAM, b))
+    def _block(self, stream: int, b: int) -> np.ndarray:
+        width = _N_CHANNELS if stream == _STREAM else N_SURFACE_SENSORS
+        cached = self._cached.get(stream)
+        if cached is None or cached[0] != b:
+            seq = np.random.SeedSequence(self.seed, spawn_key=(stream, b))
             rng = np.random.Generator(np.random.PCG64(seq))
-            self._cached = (b, rng.standard_normal((BLOCK_SAMPLES, _N_CHANNELS)))
-        return self._cached[1]
+            cached = self._cached[stream] = (b, rng.standard_normal((BLOCK_SAMPLES, width)))
+        return cached[1]
 
-    def standard_normals(self, k0: int, n: int) -> np.ndarray:
-        """Unit normals of samples k0..k0+n-1, shape (n, 14): 6 for y, then 8 for x1_dot."""
+    def standard_normals(self, k0: int, n: int, *, surfaces: bool = False) -> np.ndarray:
+        """Unit normals of samples k0..k0+n-1: shape (n, 14), 6 for y then 8 for x1_dot; (n, 6) with ``surfaces``."""
         if isinstance(k0, bool) or not isinstance(k0, (int, np.integer)) or k0 < 0:
             raise ConfigError(f"sample index must be an integer >= 0, found {k0!r}")
-        out = np.empty((n, _N_CHANNELS))
+        stream = _SURFACE_STREAM if surfaces else _STREAM
+        out = np.empty((n, N_SURFACE_SENSORS if surfaces else _N_CHANNELS))
         k, filled = int(k0), 0
         while filled < n:
             b, i = divmod(k, BLOCK_SAMPLES)
             take = min(BLOCK_SAMPLES - i, n - filled)
-            out[filled : filled + take] = self._block(b)[i : i + take]
+            out[filled : filled + take] = self._block(stream, b)[i : i + take]
             filled += take
             k += take
         return out
+
+    def corrupt_surfaces(self, k: int, positions: np.ndarray) -> np.ndarray:
+        """The surface position sensors' reading at sample ``k`` of the true ``positions`` (6,) (rad)."""
+        positions = np.asarray(positions, dtype=float)
+        if positions.shape != (N_SURFACE_SENSORS,):
+            raise ConfigError(f"expected {N_SURFACE_SENSORS} surface positions, found shape {positions.shape}")
+        nz = self.noise
+        n = self.standard_normals(k, 1, surfaces=True)[0]
+        return quantise(positions + nz.bias_surface + nz.std_surface * n, nz.quantum_surface)
 
     def corrupt(self, k: int, y: np.ndarray, x1dot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Return (y_meas, x1dot_meas) of sample ``k`` from the true ``y`` (6) and ``x1dot`` (8)."""

@@ -28,6 +28,7 @@ from afti_fcs.core.limited_integration import integrate_limited
 from afti_fcs.core.models import control_names
 from afti_fcs.core.plant import ActuatorOrder, AircraftPlant, SurfaceLimits
 from afti_fcs.core.porter import PorterGains, zoh
+from afti_fcs.core.sensors import N_SURFACE_SENSORS
 
 _DEG = 180.0 / np.pi
 
@@ -135,7 +136,11 @@ class SimulationResult:
     for a surface floating free. ``active`` names the gain set used at each
     sample (``healthy`` or ``failed``). ``y`` and ``x`` are the true outputs and
     states; ``y_measured`` and ``x1dot_measured`` what the sensors gave the
-    controller (equal to the true ones without sensor noise), ``gust`` the
+    controller (equal to the true ones without sensor noise), ``surface_measured``
+    what position sensors at the six surfaces would read (rad; a floating surface
+    reads its trim, 0: :meth:`~afti_fcs.core.plant.AircraftPlant.sensed_surfaces`),
+    with the profile's surface noise; only a detector built with surface sensors
+    reads it. ``gust`` the
     turbulence held over each period (u_g, v_g, w_g ft/s, p_g rad/s; zeros in
     still air). ``info`` says how the run was flown:
     ``gains`` (model -> :class:`~afti_fcs.core.porter.PorterGains` used),
@@ -162,6 +167,7 @@ class SimulationResult:
     y_measured: np.ndarray | None = None
     x1dot_measured: np.ndarray | None = None
     gust: np.ndarray | None = None
+    surface_measured: np.ndarray | None = None
 
     @property
     def deflection_deg(self) -> np.ndarray:
@@ -191,8 +197,10 @@ class DetectorStepLike(Protocol):
 class FailureDetectorLike(Protocol):
     """A failure detector the simulator can fly in the loop (:mod:`afti_fcs.core.detection`)."""
 
-    def update(self, k: int, y: np.ndarray, x1dot: np.ndarray, command: np.ndarray) -> DetectorStepLike:
-        """Sample k: its measurement (thesis units) and the surface command computed from it."""
+    def update(
+        self, k: int, y: np.ndarray, x1dot: np.ndarray, command: np.ndarray, surfaces: np.ndarray | None = None
+    ) -> DetectorStepLike:
+        """Sample k: its measurement (thesis units), the surface command computed from it, the surface sensors (rad)."""
         ...
 
 
@@ -619,11 +627,14 @@ def simulate(
     gusts = options.disturbances.gusts(fc, n, period_s=T)
     sensors = options.disturbances.noise_source()
     y_meas, x1dot_meas = np.zeros((n, 6)), np.zeros((n, N_AIRCRAFT_STATES))
+    surf_meas = np.zeros((n, N_SURFACE_SENSORS))
     for k in range(n):
         t = k * T
         plant.gust = gusts[k]  # held over [kT, (k+1)T); sensed from t_k on
         y, x1dot = plant.measure(x)
         y_meas[k], x1dot_meas[k] = (y, x1dot) if sensors is None else sensors.corrupt(k, y, x1dot)
+        sensed = plant.sensed_surfaces(x)
+        surf_meas[k] = sensed if sensors is None else sensors.corrupt_surfaces(k, sensed)
         v = np.asarray(command(t), dtype=float)
         out = controller.sample(t, v, y_meas[k], x1dot_meas[k])
         for name, value in (("y", y), ("v", v), ("w", out.w), ("e", out.e), ("z", out.z), ("u", out.u)):
@@ -631,7 +642,7 @@ def simulate(
         xs[k] = x[:N_AIRCRAFT_STATES]
         cmds[k] = out.command
         if detector is not None:
-            step = detector.update(k, y_meas[k], x1dot_meas[k], out.command)
+            step = detector.update(k, y_meas[k], x1dot_meas[k], out.command, surf_meas[k])
             evidence.append(step.evidence)
             if detection is None and step.detection is not None:
                 detection = step.detection
@@ -682,5 +693,6 @@ def simulate(
         y_measured=y_meas,
         x1dot_measured=x1dot_meas,
         gust=gusts,
+        surface_measured=surf_meas,
         **rec,
     )

@@ -20,13 +20,14 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import yaml
 
 from afti_fcs.core.cases import load_case
 from afti_fcs.core.controller import IntegratorPolicy
 from afti_fcs.core.data_files import config_dir, load_yaml
 from afti_fcs.core.delay_design import case_gains, resolve_delay_design
-from afti_fcs.core.errors import AftiError
-from afti_fcs.core.failures import failure_mode
+from afti_fcs.core.errors import AftiError, ConfigError
+from afti_fcs.core.failures import FailureKind
 from afti_fcs.core.indices import ModelKind
 from afti_fcs.core.runs import simulate_case
 from afti_fcs.core.simulation import SimulationOptions
@@ -64,6 +65,31 @@ def scenario_parameters(params_file: Path) -> tuple[dict, dict, dict]:
     params = load_yaml(params_file)
     nodes = (topics.PLANT_NODE, topics.CONTROLLER_NODE, topics.FAILURE_INJECTOR_NODE)
     return tuple(parameters_for(params, f"/{node}", str(params_file)) for node in nodes)
+
+
+def _is_on(value: object) -> bool:
+    """A bool parameter's value as a params file gives it (a bool) or a ``-p`` override (YAML text)."""
+    return (yaml.safe_load(value) if isinstance(value, str) else value) is True
+
+
+def switched_on(params_file: Path, overrides: dict[str, dict[str, str]] | None = None) -> tuple[str, ...]:
+    """The switched topics (:attr:`~afti_fcs.wire.topics.Topic.switch`) that ``params_file`` turns on.
+
+    Each by its publisher's parameter in the file, over it the ``overrides`` (as :func:`recorded_graph`'s),
+    else the spec's default.
+    """
+    overrides = overrides or {}
+    document = load_yaml(params_file)
+    on = []
+    for topic in topics.AFTI_TOPICS:
+        if not topic.switch:
+            continue
+        node = topic.publisher
+        given = {**parameters_for(document, f"/{node}", str(params_file)), **overrides.get("*", {}),
+                 **overrides.get(node, {})}  # fmt: skip
+        if _is_on(given.get(topic.switch, specs.SPECS[node][topic.switch].default)):
+            on.append(topic.name)
+    return tuple(on)
 
 
 def recorded_graph(
@@ -109,8 +135,9 @@ def recorded_graph(
     if label:  # rcl cannot parse an empty "-p name:=" override
         recorder["description"] = label
     nodes = [command_source if n == topics.COMMAND_NODE else n for n in CONTROL_NODES[1:]] + list(extra_nodes)
-    # The run starts once the recorder has matched every per-sample topic of these nodes (StartGate).
-    awaited = topics.sample_topics_of([topics.PLANT_NODE, *nodes])
+    # The run starts once the recorder has matched every per-sample topic of these nodes (StartGate);
+    # a switched topic only where it is on, else its publisher never comes.
+    awaited = topics.sample_topics_of([topics.PLANT_NODE, *nodes], switched_on(params_file, overrides))
     recorder["await_topics"] = "[" + ", ".join(t.name for t in awaited) + "]"
     standbys = [topics.CONTROLLER_STANDBY] if standby else []
     waits = "[" + ", ".join([*nodes, *standbys, topics.RECORDER_NODE]) + "]"
@@ -205,7 +232,8 @@ def batch_result(params_file: Path, policy: str, *, plant_overrides: dict | None
     case = load_case(plant["flight_condition"], plant["maneuver"], plant["initial_model"])
     failure = float(injector["failure_time_s"])
     delay_s = float(plant.get("computation_delay_s", 0.0))
-    mode = failure_mode(injector.get("failure_type", "right_tail_floating"))
+    # the injector's failure as the node builds it (a partial one at its failure_effectiveness)
+    mode = specs.failure_of(lambda name: injector.get(name, specs.FAILURE_INJECTOR[name].default))
     options = SimulationOptions(
         duration_s=float(plant["duration_s"]),
         limits=bool(plant["limits"]),
@@ -215,6 +243,7 @@ def batch_result(params_file: Path, policy: str, *, plant_overrides: dict | None
         computation_delay_s=delay_s,
         failed_surface=mode.surface,
         failure_kind=mode.kind,
+        failure_effectiveness=mode.effectiveness if mode.kind is FailureKind.PARTIAL else None,
         disturbances=specs.plant_disturbances(plant.__getitem__),
     )
     twin = load_case(case.flight_condition, case.maneuver, ModelKind.FAILED)
@@ -227,6 +256,10 @@ def batch_result(params_file: Path, policy: str, *, plant_overrides: dict | None
     detector = gains_for = None
     if controller.get("reconfigure_on") == "detector":
         detector = params_detector(params_file)
+        if detector.surface_sensors and not _is_on(plant.get("surface_sensors", False)):
+            # the graph would fly no such run: fdi_node would wait for readings the plant never sends
+            raise ConfigError(f"{params_file}: fdi_node reads the surface sensors, but plant_node's "
+                              "surface_sensors is false")  # fmt: skip
         failed_gains = None
 
         def gains_for(m):
@@ -238,7 +271,7 @@ def batch_result(params_file: Path, policy: str, *, plant_overrides: dict | None
 
 
 def params_detector(params_file: Path):
-    """The detector the fdi_node block of ``params_file`` builds (as the node does)."""
+    """The detector the fdi_node block of ``params_file`` builds (as the node does; its ``surface_sensors`` too)."""
     block = parameters_for(load_yaml(params_file), f"/{topics.FDI_NODE}", str(params_file))
     return specs.fdi_detector(block.__getitem__)
 

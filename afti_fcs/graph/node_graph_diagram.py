@@ -38,6 +38,7 @@ ALL_PUBLISHERS = "all"
 SUBSCRIBERS: dict[str, tuple[str, ...]] = {
     topics.MEASUREMENT.name: (topics.CONTROLLER_NODE, topics.FDI_NODE),
     topics.ACTUATOR_COMMAND.name: (topics.PLANT_NODE, topics.FDI_NODE),
+    topics.SURFACE_SENSORS.name: (topics.FDI_NODE,),  # surface_sensors: true
     topics.REFERENCE.name: (topics.CONTROLLER_NODE,),
     topics.FAILURE.name: (topics.PLANT_NODE, topics.CONTROLLER_NODE),
     topics.FAILURE_STATUS.name: (topics.PLANT_NODE, topics.CONTROLLER_NODE),  # lockstep

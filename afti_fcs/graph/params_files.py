@@ -212,6 +212,25 @@ on the real-time demo's timing (computation_delay_s = T, the delay-tolerant desi
 }
 
 
+def detect_surface_sensors_parameters() -> dict[str, dict[str, Any]]:
+    """The lockstep detection demo on an aircraft with surface position sensors, read by the detector.
+
+    :func:`detect_parameters` with ``surface_sensors: true`` on the plant (it publishes
+    /afti/surface_sensors) and on fdi_node (it reads them).
+    """
+    params = detect_parameters("lockstep")
+    for node in (topics.PLANT_NODE, topics.FDI_NODE):
+        params[node]["surface_sensors"] = True
+    return params
+
+
+DETECT_SURFACE_SENSORS_HEADER = """Failure-detection demo with surface position sensors (lockstep): the detection
+demo of g_command_failure_detect_lockstep.yaml (0.9M/20,000 ft, 9 g, limits on, right tail floats free at t = 2 s,
+moderate turbulence, tactical-IMU noise, seed 1) on an aircraft with position sensors on its six surfaces
+(surface_sensors: true): the plant publishes what they read (/afti/surface_sensors, with the profile's surfaces
+noise) and fdi_node reads them beside the measurement and the commands. test/nodes/test_fdi_node.py flies it."""
+
+
 STICK_HEADER = """Blended-stick demo (lockstep): Race's (1978) blending applied to the AFTI/F-16 at 0.9M/20,000 ft.
 stick_node runs instead of command_node: a 0.7 g stick step at t = 1 s (0.2 s ramp) is split by
 K10 = 1/s into a washed-out direct-lift command (A_np, q = 0) and a low-passed g command
@@ -264,6 +283,9 @@ def write_all(directory: Path) -> list[Path]:
         path = demo_dir / f"g_command_failure_detect_{mode}.yaml"
         path.write_text(_document(DETECT_HEADER[mode], detect_parameters(mode)), encoding="utf-8")
         written.append(path)
+    path = demo_dir / "g_command_failure_detect_surface_sensors_lockstep.yaml"
+    path.write_text(_document(DETECT_SURFACE_SENSORS_HEADER, detect_surface_sensors_parameters()), encoding="utf-8")
+    written.append(path)
     path = demo_dir / "stick_blend_0.9M.yaml"
     path.write_text(_document(STICK_HEADER, stick_parameters()), encoding="utf-8")
     return [*written, path]

@@ -42,7 +42,7 @@ from afti_fcs.core.cases import load_case
 from afti_fcs.core.controller import IntegratorPolicy, ReconfigurableController
 from afti_fcs.core.delay_design import design_for_delay, resolve_delay_design
 from afti_fcs.core.errors import AftiError, ConfigError, MessageError
-from afti_fcs.core.failures import FailureMode, failure_mode
+from afti_fcs.core.failures import FailureMode
 from afti_fcs.core.indices import ModelKind
 from afti_fcs.core.plausible import OUTPUT_BOUNDS
 from afti_fcs.core.porter import DesignParameters, PorterGains
@@ -84,7 +84,7 @@ class ControllerNode(AftiNode):
         super().__init__()
         self.maneuver = self.parameter("maneuver")
         start = ModelKind(self.parameter("initial_model"))
-        self.failure = failure_mode(self.parameter("failure_type"))
+        self.failure = specs.failure_of(self.parameter)
         self.reconfigure = self.parameter("reconfigure")
         # A new delay applies to a failure learned after the change (a scheduled swap stays).
         self.detection_delay_s = self.parameter("detection_delay_s", on_change=self._set_detection_delay)
@@ -336,7 +336,7 @@ class ControllerNode(AftiNode):
         """The detector named a failure: design for it, swap at ``swap_s`` (its word comes after sample k's command)."""
         if self.failure_seen is not None:
             return
-        mode = failure_mode(detection.failure_type)
+        mode = detection.failure  # a partial one with the effectiveness the detector estimated
         self._aim_at(mode)
         self.law.schedule_reconfiguration(swap_s)
         self.publish_event(
@@ -369,7 +369,7 @@ class ControllerNode(AftiNode):
         """A failure is known: schedule the swap at failure time + detection delay."""
         if self.failure_seen is not None:
             return
-        mode = failure_mode(event.failure_type)
+        mode = event.failure  # a partial one at the effectiveness the injector announced
         self._aim_at(mode)
         swap_s = event.time_s + float(self.detection_delay_s)
         self.law.schedule_reconfiguration(swap_s)

@@ -4,8 +4,10 @@ Publishes the failure event on /afti/failure (latched, so a node that joins
 late still sees it), stamped with the failure instant, at ``failure_time_s``
 of run time (negative: none scheduled), and offers the std_srvs/Trigger
 service /afti/failure_injector/trigger to inject it now. The failure type is
-a parameter: ``<surface>_floating`` for any physical surface (the thesis'
-is ``right_tail_floating``).
+a parameter: ``<surface>_floating|stuck|partial`` for any physical surface
+(the thesis' is ``right_tail_floating``); a partial one keeps
+``failure_effectiveness`` of its force and moment, which the event and the
+status carry, so the plant and the controller fly that one.
 
 Lockstep: it publishes /afti/failure/status for every sample j (healthy, or
 the failure if it happens before t_j+1), which the plant and the controller
@@ -28,7 +30,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
-from afti_fcs.core.failures import failure_mode
+from afti_fcs.core.failures import FailureKind
 from afti_fcs.core.simulation import FAILURE_TIME_EPS
 from afti_fcs.nodes import specs
 from afti_fcs.nodes.base import AftiNode, Mode
@@ -46,7 +48,9 @@ class FailureInjectorNode(AftiNode):
 
     def __init__(self) -> None:
         super().__init__()
-        self.failure = failure_mode(self.parameter("failure_type"))
+        self.failure = specs.failure_of(self.parameter)
+        # sent with every event and status of a partial failure (a key only then; the others have none)
+        self.effectiveness = self.failure.effectiveness if self.failure.kind is FailureKind.PARTIAL else None
         self.failure_time_s = self.parameter("failure_time_s")
         self.scheduled = self.failure_time_s >= 0.0
         self.failed_at_s: float | None = None
@@ -60,12 +64,17 @@ class FailureInjectorNode(AftiNode):
         if self.mode is Mode.LOCKSTEP:
             self.subscribe(topics.TICK, self._on_tick)
         when = f"at t = {self.failure_time_s} s" if self.scheduled else "by hand only"
-        self.get_logger().info(f"{self.failure.name} {when} (service {service.srv_name})")
+        kept = "" if self.effectiveness is None else f" ({self.effectiveness:.0%} effective)"
+        self.get_logger().info(f"{self.failure.name}{kept} {when} (service {service.srv_name})")
 
     def _event(self) -> FailureEvent | None:
         if self.failed_at_s is None:
             return None
-        return FailureEvent(self.failure.name, self.failed_at_s, self.source)
+        return self._event_at(self.failed_at_s, self.source)
+
+    def _event_at(self, t_s: float, source: str) -> FailureEvent:
+        """The failure's record, at run time ``t_s`` (s)."""
+        return FailureEvent(self.failure.name, t_s, source, self.effectiveness)
 
     def _fail(self, t_s: float, source: str) -> None:
         """The surface fails at run time ``t_s``: publish the latched event and log it."""
@@ -74,7 +83,7 @@ class FailureInjectorNode(AftiNode):
         self.failed_at_s = t_s
         self.source = source
         stamp = (self.run_start_ns or 0) + int(round(t_s * 1e9))
-        self.event_pub.publish(FailureEvent(self.failure.name, t_s, source).to_msg(stamp))
+        self.event_pub.publish(self._event_at(t_s, source).to_msg(stamp))
         self.publish_event(
             EventKind.FAILURE, stamp, level=DiagnosticStatus.ERROR, failure_type=self.failure.name, source=source
         )
@@ -90,7 +99,7 @@ class FailureInjectorNode(AftiNode):
     def _status(self, j: int) -> FailureStatus:
         """The status of sample j: the failure if it happens before t_j+1 (scheduled or triggered), else healthy."""
         if self._scheduled_by(j):
-            return FailureStatus(self.failure.name, FailureEvent(self.failure.name, self.failure_time_s, "scheduled"))
+            return FailureStatus(self.failure.name, self._event_at(self.failure_time_s, "scheduled"))
         return FailureStatus(self.failure.name, self._event())
 
     def _on_tick(self, msg: JointState) -> None:
@@ -136,7 +145,10 @@ class FailureInjectorNode(AftiNode):
         """Whether the failure has been injected."""
         event = self._event()
         if event is None:
-            return DiagnosticStatus.OK, "armed" if self.scheduled else "idle", {"failure_type": self.failure.name}
+            armed: dict[str, object] = {"failure_type": self.failure.name}
+            if self.effectiveness is not None:
+                armed["effectiveness"] = self.effectiveness
+            return DiagnosticStatus.OK, "armed" if self.scheduled else "idle", armed
         return DiagnosticStatus.ERROR, self.failure.description, event.values()
 
 

@@ -5,7 +5,10 @@ detector the measurement (what the sensors gave, /afti/measurement) and the
 surface command the controller computed from it (/afti/actuator_command),
 publishes the detector's evidence per hypothesis (/afti/fdi/evidence) and,
 once it declares a failure, the detection (/afti/fdi/detection, latched). It
-is never told the failure: the injector tells only the plant.
+is never told the failure: the injector tells only the plant. With
+``surface_sensors`` (an aircraft said to have position sensors on its six
+surfaces, the plant's ``surface_sensors`` too) it also feeds the detector what
+they read (/afti/surface_sensors), and a sample waits for all three.
 
 A controller with ``reconfigure_on: detector`` swaps gains on that word. In
 lockstep the word for sample k (/afti/fdi/status: nothing yet, or the
@@ -25,7 +28,9 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from sensor_msgs.msg import JointState
 
 from afti_fcs.core.errors import MessageError
+from afti_fcs.core.failures import FailureKind
 from afti_fcs.core.plausible import COMMAND_BOUNDS
+from afti_fcs.core.sensors import N_SURFACE_SENSORS, SURFACE_SENSOR_NAMES
 from afti_fcs.core.units import (
     OUTPUT_NAMES,
     SURFACE_NAMES,
@@ -42,6 +47,10 @@ from afti_fcs.wire.startup import console_script
 
 N_Y = len(OUTPUT_NAMES)
 
+SURFACE_SENSOR_BOUNDS = COMMAND_BOUNDS[:N_SURFACE_SENSORS]
+"""Beyond these a /afti/surface_sensors reading is junk (rad): without the Table 3-1 limits a surface
+follows its command wherever the law sends it, so the command's bound (:mod:`afti_fcs.core.plausible`)."""
+
 
 class FdiNode(AftiNode):
     """The failure detector (see module docstring)."""
@@ -57,6 +66,12 @@ class FdiNode(AftiNode):
         self.next_k = 0  # the sample the detector takes next
         self.measurements: dict[int, tuple[np.ndarray, np.ndarray]] = {}
         self.commands: dict[int, np.ndarray] = {}
+        self.surface_sensors = bool(self._value("surface_sensors"))  # declared by fdi_detector
+        self.surfaces: dict[int, np.ndarray] = {}  # surface sensor readings (rad), with surface_sensors
+        # What a sample needs before the detector takes it.
+        self.inputs: tuple[dict[int, object], ...] = (self.measurements, self.commands)
+        if self.surface_sensors:
+            self.inputs = (*self.inputs, self.surfaces)
         self.rejected = 0
         self.taken = 0  # samples fed to the detector
         self.gaps = 0  # real time: times samples were missed
@@ -69,7 +84,12 @@ class FdiNode(AftiNode):
         qos = topics.LIVE_SAMPLE_QOS if self.mode is Mode.REALTIME else topics.MEASUREMENT.qos
         self.subscribe(topics.MEASUREMENT, self._on_measurement, qos)
         self.subscribe(topics.ACTUATOR_COMMAND, self._on_command, qos)
-        self.get_logger().info(f"{self.flight_condition} {self.maneuver}: detector {self.method} ({self.mode.value})")
+        if self.surface_sensors:
+            self.subscribe(topics.SURFACE_SENSORS, self._on_surface_sensors, qos)
+        sensors = ", surface sensors" if self.surface_sensors else ""
+        self.get_logger().info(
+            f"{self.flight_condition} {self.maneuver}: detector {self.method}{sensors} ({self.mode.value})"
+        )
 
     def _value(self, name: str):
         """A parameter's value, declaring it first if it is not yet."""
@@ -108,12 +128,24 @@ class FdiNode(AftiNode):
         self.commands[self._index(stamp)] = command
         self._take()
 
+    def _on_surface_sensors(self, msg: JointState) -> None:
+        stamp = stamp_ns(msg.header.stamp)
+        try:
+            readings = read_vector(
+                msg, SURFACE_SENSOR_NAMES, topic=topics.SURFACE_SENSORS.name, bounds=SURFACE_SENSOR_BOUNDS
+            )
+        except MessageError as exc:
+            self._reject(exc, stamp)
+            return
+        self.surfaces[self._index(stamp)] = readings  # rad: SI and the thesis' units alike
+        self._take()
+
     def _take(self) -> None:
-        """Feed the detector every sample whose measurement and command are both in, in order."""
-        if self.mode is Mode.REALTIME and self.measurements and self.commands:
+        """Feed the detector every sample whose inputs (measurement, command, surface sensors) are all in, in order."""
+        if self.mode is Mode.REALTIME and all(self.inputs):
             # Real time skips what will not come (a lost message, a run joined late): the oldest complete
             # sample is next. The detector counts its own samples; a gap is one period its model misses.
-            complete = sorted(set(self.measurements) & set(self.commands))
+            complete = sorted(set.intersection(*(set(pending) for pending in self.inputs)))
             if complete and complete[0] > self.next_k:
                 if self.taken:
                     self.gaps += 1
@@ -121,13 +153,20 @@ class FdiNode(AftiNode):
                         f"samples {self.next_k}..{complete[0] - 1} missed", throttle_duration_sec=1.0
                     )
                 self.next_k = complete[0]
-        while self.next_k in self.measurements and self.next_k in self.commands:
+        if self.surface_sensors and not self.surfaces and self.next_k + 2 in self.measurements and not self.taken:
+            # Two samples on and not one reading ever came: the plant is not sending them.
+            self.get_logger().error(
+                f"no {topics.SURFACE_SENSORS.name} reading for sample {self.next_k}: the plant publishes them only "
+                "with its surface_sensors true; set it, or this node's surface_sensors false",
+                throttle_duration_sec=5.0,
+            )
+        while all(self.next_k in pending for pending in self.inputs):
             k = self.next_k
             y, x1dot = self.measurements.pop(k)
-            self._update(k, y, x1dot, self.commands.pop(k))
+            self._update(k, y, x1dot, self.commands.pop(k), self.surfaces.pop(k, None))
             self.next_k = k + 1
             self.taken += 1
-        for pending in (self.measurements, self.commands):
+        for pending in self.inputs:
             for old in [j for j in pending if j < self.next_k]:
                 del pending[old]
 
@@ -135,16 +174,22 @@ class FdiNode(AftiNode):
         base = 0 if self.mode is Mode.LOCKSTEP else (self.run_start_ns or 0)
         return base + k * self.period_ns
 
-    def _update(self, k: int, y: np.ndarray, x1dot: np.ndarray, command: np.ndarray) -> None:
+    def _update(
+        self, k: int, y: np.ndarray, x1dot: np.ndarray, command: np.ndarray, surfaces: np.ndarray | None
+    ) -> None:
         # Lockstep: the detector's k is the sample's; real time: its own count of the samples it was fed.
-        step = self.detector.update(k if self.mode is Mode.LOCKSTEP else self.taken, y, x1dot, command)
+        step = self.detector.update(k if self.mode is Mode.LOCKSTEP else self.taken, y, x1dot, command, surfaces)
         if self.evidence_cdr is None:
             self.hypotheses = tuple(step.evidence)
             self.evidence_cdr = JointStateEncoder(self.hypotheses, topics.EVIDENCE.frame_id)
         self.evidence_pub.publish(self.evidence_cdr.encode(self._stamp(k), [step.evidence[h] for h in self.hypotheses]))
         if self.detection is None and step.detection is not None:
             d = step.detection
-            self.detection = DetectionRecord(d.failure.name, k * self.period_s, float(d.confidence), self.method)
+            partial = d.failure.kind is FailureKind.PARTIAL  # the effectiveness the detector estimated
+            self.detection = DetectionRecord(
+                d.failure.name, k * self.period_s, float(d.confidence), self.method,
+                float(d.failure.effectiveness) if partial else None,
+            )  # fmt: skip
             self.detection_pub.publish(self.detection.to_msg(self._stamp(k)))
             self.get_logger().warning(
                 f"detected {d.failure.name} at t = {k * self.period_s:.3f} s (confidence {d.confidence:.3f})"

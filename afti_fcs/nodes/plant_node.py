@@ -2,9 +2,12 @@
 
 Holds the last actuator command (zero-order hold), applies the Table 3-1
 position and rate limits (on by default), and publishes what the controller
-senses plus the aircraft states and every surface's deflection and rate. On a
-failure it swaps to the failed-tail model at the failure time: the surface
-floats free and the state carries over. It advances with the same
+senses plus the aircraft states and every surface's deflection and rate; with
+``surface_sensors``, beside each measurement, what position sensors on the six
+surfaces read (/afti/surface_sensors, as the batch simulator computes them). On a
+failure it swaps to the failed model at the failure time: the surface floats
+free, sticks, or (partial) keeps the effectiveness the injector's record
+carries, and the state carries over. It advances with the same
 :class:`~afti_fcs.core.simulation.PlantStepper` as the batch simulator.
 
 Timing is frame-synchronous with ``computation_delay_s`` = d: the command
@@ -68,12 +71,13 @@ from std_msgs.msg import Header
 from afti_fcs.core.cases import load_case
 from afti_fcs.core.envelope import departure
 from afti_fcs.core.errors import ConfigError, MessageError, SimulationError
-from afti_fcs.core.failures import FailureMode, failure_mode
+from afti_fcs.core.failures import FailureMode
 from afti_fcs.core.flight_conditions import load_flight_condition
 from afti_fcs.core.indices import N_AIRCRAFT_STATES, N_SURFACES, ModelKind, OutputVariant
 from afti_fcs.core.plant import ActuatorOrder, AircraftPlant, SurfaceLimits
 from afti_fcs.core.plausible import COMMAND_BOUNDS
 from afti_fcs.core.runs import default_duration_s
+from afti_fcs.core.sensors import SURFACE_SENSOR_NAMES
 from afti_fcs.core.simulation import (
     CommandDelayLine,
     Integration,
@@ -127,7 +131,7 @@ class PlantNode(AftiNode):
         super().__init__(follows_run_start=False)
         self.maneuver = self.parameter("maneuver")
         start = ModelKind(self.parameter("initial_model"))
-        start_failure = failure_mode(self.parameter("failure_type"))
+        start_failure = specs.failure_of(self.parameter)
         case = load_case(self.flight_condition, self.maneuver, start)
         duration = self.parameter("duration_s", default=default_duration_s(case.command))
         limits = self.parameter("limits")
@@ -215,6 +219,16 @@ class PlantNode(AftiNode):
         self.state_pub = self.create_publisher(JointState, topics.STATE.relative, topics.STATE.qos)
         self.surfaces_pub = self.create_publisher(JointState, topics.SURFACES.relative, topics.SURFACES.qos)
         self.tick_pub = self.create_publisher(JointState, topics.TICK.relative, topics.TICK.qos)
+        # Only an aircraft said to have surface position sensors publishes them: none, no work on the loop.
+        self.surface_sensors_pub = None
+        if self.parameter("surface_sensors"):
+            self.surface_sensors_pub = self.create_publisher(
+                JointState, topics.SURFACE_SENSORS.relative, topics.SURFACE_SENSORS.qos
+            )
+            self.surface_sensors_cdr = JointStateEncoder(SURFACE_SENSOR_NAMES, topics.SURFACE_SENSORS.frame_id)
+        self._acked_pubs = [self.measurement_pub, self.state_pub, self.surfaces_pub, self.tick_pub]
+        if self.surface_sensors_pub is not None:
+            self._acked_pubs.append(self.surface_sensors_pub)
         self.run_start_pub = self.create_publisher(Header, topics.RUN_START.relative, topics.RUN_START.qos)
         self.command_sub = self.subscribe(topics.ACTUATOR_COMMAND, self._on_command)
         self.subscribe(topics.FAILURE, self._on_failure_event)
@@ -346,7 +360,7 @@ class PlantNode(AftiNode):
         if self.mode is Mode.LOCKSTEP and self.use_injector:
             return  # lockstep: the per-sample status carries the failure, deterministically
         try:
-            mode = failure_mode(FailureEvent.from_msg(msg).failure_type)
+            mode = FailureEvent.from_msg(msg).failure  # a partial one at the effectiveness it carries
         except MessageError as exc:
             self.get_logger().error(f"failure event not understood: {exc}")
             return
@@ -480,8 +494,21 @@ class PlantNode(AftiNode):
         return (self.get_clock().now().nanoseconds - self.run_start_ns) * 1e-9
 
     def _publish_measurement(self, stamp: int, k: int) -> None:
-        """The measurement of sample k (its gust set), through the sensors' noise if any."""
+        """The measurement of sample k (its gust set), through the sensors' noise if any; then the surface sensors'."""
         self.measurement_pub.publish(self._measurement_bytes(stamp, k, self.x))
+        if self.surface_sensors_pub is not None:
+            self._publish_surface_sensors(stamp, k)
+
+    def _publish_surface_sensors(self, stamp: int, k: int) -> None:
+        """What the surface position sensors read at sample k in the current state (rad), as the batch simulator.
+
+        :meth:`~afti_fcs.core.plant.AircraftPlant.sensed_surfaces`, through the noise
+        source's own surface stream if any; stamped as the measurement of sample k.
+        """
+        sensed = self.plant.sensed_surfaces(self.x)
+        if self.sensors is not None:
+            sensed = self.sensors.corrupt_surfaces(k, sensed)
+        self.surface_sensors_pub.publish(self.surface_sensors_cdr.encode(stamp, sensed))
 
     def _measurement_bytes(self, stamp: int, k: int, x: np.ndarray) -> bytes:
         """The CDR measurement of sample k in state ``x``, with the plant's gust as it is now."""
@@ -524,7 +551,7 @@ class PlantNode(AftiNode):
         """
         if self.ack_every and k and k % self.ack_every == 0:
             self._publish_deferred()
-            for pub in (self.measurement_pub, self.state_pub, self.surfaces_pub, self.tick_pub):
+            for pub in self._acked_pubs:
                 pub.wait_for_all_acked(Duration(seconds=5.0))
         stamp = k * self.period_ns
         self.plant.gust = self.gusts.at(k)  # held over [t_k, t_k+1): sensed at k, integrated through
@@ -549,7 +576,7 @@ class PlantNode(AftiNode):
         status = inputs.get("failure_status")
         if isinstance(status, FailureStatus) and status.failure is not None and self.failure_time_s is None:
             if self.pending_failure is None:
-                self.pending_failure = (failure_mode(status.failure.failure_type), status.failure.time_s)
+                self.pending_failure = (status.failure.failure, status.failure.time_s)
         # Sent after the next measurement (_publish_sample): the controller need not wait for them.
         self._deferred = self._state_and_surfaces(k * self.period_ns, t)
         if last:
@@ -670,10 +697,13 @@ class PlantNode(AftiNode):
         self.plant.gust = self.gusts.at(k)
         if prepared is None:
             self._publish_measurement(stamp, k)
-        elif self.x is prepared[1]:
-            self.prepared_measurements += 1
-        else:  # not expected: the segments are only prepared from where the state will be
-            self.get_logger().error(f"frame {t:.3f} s: the measurement prepared ahead was not the state reached")
+        else:
+            if self.x is prepared[1]:
+                self.prepared_measurements += 1
+            else:  # not expected: the segments are only prepared from where the state will be
+                self.get_logger().error(f"frame {t:.3f} s: the measurement prepared ahead was not the state reached")
+            if self.surface_sensors_pub is not None:  # off the controller's path: from the state reached
+                self._publish_surface_sensors(stamp, k)
         self.clock_pub.publish(Clock(clock=to_time(stamp)))
         self._publish_state_and_surfaces(stamp, t)
         if end is not None and t >= end - 1e-9:

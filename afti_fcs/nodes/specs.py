@@ -17,7 +17,15 @@ from afti_fcs.core.cases import check_maneuver
 from afti_fcs.core.controller import IntegratorPolicy
 from afti_fcs.core.delay_design import DELAY_DESIGNS
 from afti_fcs.core.disturbances import Disturbances
-from afti_fcs.core.failures import FAILURE_MODES, THESIS_FAILURE, failure_mode
+from afti_fcs.core.errors import ConfigError
+from afti_fcs.core.failures import (
+    FAILURE_MODES,
+    PARTIAL_EFFECTIVENESS,
+    THESIS_FAILURE,
+    FailureKind,
+    FailureMode,
+    failure_mode,
+)
 from afti_fcs.core.flight_conditions import check_name
 from afti_fcs.core.indices import FLIGHT_CONDITIONS, MANEUVERS, ModelKind, OutputVariant
 from afti_fcs.core.maneuvers import PulseConvention
@@ -114,6 +122,20 @@ FAILURE_TYPE = ParameterSpec(
     "failure_type", P.STRING, THESIS_FAILURE.name, "failure mode, <surface>_floating|stuck|partial",
     choices=tuple(FAILURE_MODES), validate=failure_mode,
 )  # fmt: skip
+
+
+def _check_effectiveness(value: float) -> float:
+    # (0, 1) open: 0 is the floating failure and 1 a healthy surface, each a kind (or none) of its own
+    if not 0.0 < value < 1.0:
+        raise ConfigError(f"must be in (0, 1) (a fraction, both ends excluded), found {value!r}")
+    return value
+
+
+FAILURE_EFFECTIVENESS = ParameterSpec(
+    "failure_effectiveness", P.DOUBLE, PARTIAL_EFFECTIVENESS,
+    "a partial failure_type only: fraction of its force and moment the surface keeps, in (0, 1) (ignored for "
+    "floating and stuck)", validate=_check_effectiveness,
+)  # fmt: skip
 USE_FAILURE_INJECTOR = ParameterSpec(
     "use_failure_injector", P.BOOL, True, "lockstep: wait for the failure injector's status of every sample"
 )
@@ -182,6 +204,7 @@ PLANT = NodeParameters(
         MANEUVER.but(description="maneuver (Chapter IV; roll uses the r - p alpha_T output)"),
         INITIAL_MODEL,
         FAILURE_TYPE.but(description="the failure a run with initial_model failed starts with"),
+        FAILURE_EFFECTIVENESS,
         ParameterSpec("cpu_wakeup_latency_us", P.INTEGER, -1,
                       "hold Linux PM QoS (/dev/cpu_dma_latency) at this wake-up latency while the run lasts, so "
                       "idle CPUs answer a message or a timer at once (0: idle by polling, as cyclictest asks; "
@@ -235,6 +258,10 @@ PLANT = NodeParameters(
         ParameterSpec("disturbance_seed", P.INTEGER, 0,
                       "seed of the turbulence and the sensor noise: the batch simulator flies the same with it",
                       low=0),
+        ParameterSpec("surface_sensors", P.BOOL, False,
+                      "the aircraft has position sensors on its six surfaces: publish what they read every sample "
+                      f"on {topics.SURFACE_SENSORS.name} (rad, with sensor_noise's surfaces noise); false: no such "
+                      "topic"),
     ),
 )  # fmt: skip
 
@@ -245,6 +272,7 @@ CONTROLLER = NodeParameters(
         *COMMON, FLIGHT_CONDITION, MANEUVER, INITIAL_MODEL,
         FAILURE_TYPE.but(description="the failure the failed-model gains are designed for (another one announced "
                                      "at run time is designed for then)"),
+        FAILURE_EFFECTIVENESS,
         ParameterSpec("reconfigure", P.BOOL, True, "swap to the failed-model gains after a failure"),
         ParameterSpec("reconfigure_on", P.STRING, "injector",
                       "who says a surface failed: injector (the oracle: its failure + detection_delay_s) or detector "
@@ -292,7 +320,15 @@ FDI = NodeParameters(
         ParameterSpec("limits", P.BOOL, True,
                       "the detector's actuator model has the Table 3-1 position and rate limits (set as the plant's: "
                       "a linear model false-alarms once turbulence rate-limits a surface)"),
+        ParameterSpec("actuator_order", P.STRING, ActuatorOrder.SECOND.value,
+                      "the detector's actuator model: second (Eq. 2-39) or fourth (Eq. 2-38) order (set as the "
+                      "plant's: the second-order model false-alarms on Eq. 2-38 actuators)",
+                      choices=choices_of(ActuatorOrder)),
         COMPUTATION_DELAY,
+        ParameterSpec("surface_sensors", P.BOOL, False,
+                      f"the detector also reads the surface position sensors ({topics.SURFACE_SENSORS.name}; set "
+                      "with plant_node's surface_sensors: each sample waits for their reading); false: the "
+                      "measurement and the commands alone"),
     ),
 )  # fmt: skip
 
@@ -320,6 +356,9 @@ FAILURE_INJECTOR = NodeParameters(
     (
         *COMMON,
         FAILURE_TYPE.but(description="the failure to announce, <surface>_floating|stuck|partial"),
+        FAILURE_EFFECTIVENESS.but(description="a partial failure_type only: fraction of its force and moment the "
+                                              "surface keeps, in (0, 1), announced with the failure (ignored for "
+                                              "floating and stuck)"),
         FAILURE_TIME,
         ParameterSpec("lockstep_lead_samples", P.INTEGER, 50,
                       "lockstep: samples whose status is sent ahead of the tick, so the loop never waits for it; a "
@@ -398,6 +437,17 @@ def _none_if(name: str) -> str | None:
     return None if name == "none" else name
 
 
+def failure_of(get: Callable[[str], Any]) -> FailureMode:
+    """The failure of a parameter set (``get(name)`` -> value): ``failure_type``, a partial one at its effectiveness.
+
+    ``failure_effectiveness`` (fraction) applies to a partial failure only. The nodes and the demo's batch twin
+    build it here alike, so the graph and the batch fly the same failure.
+    """
+    mode = failure_mode(get("failure_type"))
+    effectiveness = float(get("failure_effectiveness"))  # read always: every node declares what its spec lists
+    return mode.with_effectiveness(effectiveness) if mode.kind is FailureKind.PARTIAL else mode
+
+
 def plant_disturbances(get: Callable[[str], Any]) -> Disturbances:
     """The turbulence and sensor noise of a plant_node parameter set (``get(name)`` -> value)."""
     return Disturbances(
@@ -420,4 +470,6 @@ def fdi_detector(get: Callable[[str], Any]):
         computation_delay_s=float(get("computation_delay_s")),
         period_s=float(get("sampling_time_s")),
         limits=bool(get("limits")),
+        surface_sensors=bool(get("surface_sensors")),
+        actuator_order=str(get("actuator_order")),
     )

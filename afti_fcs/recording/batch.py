@@ -22,7 +22,7 @@ import numpy as np
 from mcap_ros2._dynamic import serialize_dynamic
 
 from afti_fcs import __version__
-from afti_fcs.core.failures import FailureMode, failure_for_surface
+from afti_fcs.core.failures import FailureKind, FailureMode, failure_for_surface
 from afti_fcs.core.indices import ModelKind
 from afti_fcs.core.simulation import FAILURE_TIME_EPS, SimulationResult
 from afti_fcs.core.units import (
@@ -138,8 +138,9 @@ def write_batch_mcap(
     metadata = metadata or RunMetadata()
     failure = None
     if result.failure_time_s is not None and "failed_surface" in result.info:
-        failure_type = _failure(result.info).name
-        failure = FailureEvent(failure_type, result.failure_time_s, "scheduled")
+        mode = _failure(result.info)
+        partial = mode.kind is FailureKind.PARTIAL
+        failure = FailureEvent(mode.name, result.failure_time_s, "scheduled", mode.effectiveness if partial else None)
     sets = gain_sets(result, metadata) if "gains" in result.info else []
     metadata = replace(
         metadata,

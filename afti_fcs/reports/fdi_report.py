@@ -51,7 +51,13 @@ def _markdown(summary: dict, figure: str) -> str:
         f"# Failure detection study: {summary['method']}",
         "",
         f"Turbulence {summary['turbulence']} (Dryden, MIL-F-8785C), sensors {summary['sensor_noise']} "
-        "(config/disturbances.yaml); the controller reconfigures on the detector's word.",
+        "(config/disturbances.yaml); the controller reconfigures on the detector's word. "
+        + (
+            "The detector also reads position sensors on the six surfaces."
+            if summary.get("surface_sensors")
+            else "No surface position sensors: the detector has the measurement and its own commands "
+            "(analytical redundancy)."
+        ),
         "",
         markdown_table(
             [
@@ -81,6 +87,16 @@ def _markdown(summary: dict, figure: str) -> str:
         f"max {_ms(rt['detection_latency_p50_s'])} / {_ms(rt['detection_latency_p95_s'])} / "
         f"{_ms(rt['detection_latency_max_s'])} ms.",
         "",
+        *(
+            [
+                "Partial failures isolated: their effectiveness estimated within "
+                f"{summary['partial_effectiveness_error_p50']:.3f} (median) and "
+                f"{summary['partial_effectiveness_error_max']:.3f} (max) of the true one.",
+                "",
+            ]
+            if summary.get("partial_effectiveness_error_max") is not None
+            else []
+        ),
         f"![latency]({figure})",
         "",
         "## Per case",

@@ -26,7 +26,7 @@ import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
 from afti_fcs.core.errors import AftiError, MessageError
-from afti_fcs.core.failures import failure_mode
+from afti_fcs.core.failures import FailureKind, FailureMode, failure_mode
 from afti_fcs.wire import topics
 from afti_fcs.wire.messages import diagnostic_array, stamp_ns
 
@@ -148,6 +148,27 @@ def _check_failure_type(name: str, topic: str) -> str:
         raise MessageError(f"{topic}: {exc}") from None
 
 
+def _effectiveness(v: _Values, failure_type: str, topic: str) -> float | None:
+    """The ``effectiveness`` key of a partial failure (fraction in (0, 1)); None when absent (older senders)."""
+    if "effectiveness" not in v.values:
+        return None
+    effectiveness = v.number("effectiveness")
+    if not (failure_mode(failure_type).kind is FailureKind.PARTIAL and 0.0 < effectiveness < 1.0):
+        raise MessageError(
+            f"{topic}: key 'effectiveness' must be in (0, 1) and only for a partial failure, "
+            f"found {effectiveness!r} for {failure_type}"
+        )
+    return effectiveness
+
+
+def _failure_with(failure_type: str, effectiveness: float | None) -> FailureMode:
+    """The failure named, a partial one with ``effectiveness`` when given (else the mode's default)."""
+    mode = failure_mode(failure_type)
+    if effectiveness is not None and mode.kind is FailureKind.PARTIAL:
+        return mode.with_effectiveness(effectiveness)
+    return mode
+
+
 # -- the failure ----------------------------------------------------------------------------------
 
 
@@ -163,11 +184,16 @@ class FailureEvent:
         Run time of the failure (s).
     source : str
         ``scheduled`` (at ``failure_time_s``) or ``service`` (by hand).
+    effectiveness : float or None
+        A partial failure's effectiveness (fraction in (0, 1)), sent as a key only
+        when set; None for the other kinds, and for a partial one from a sender that
+        did not say (then :data:`~afti_fcs.core.failures.PARTIAL_EFFECTIVENESS`).
     """
 
     failure_type: str
     time_s: float
     source: str
+    effectiveness: float | None = None
 
     STATUS_NAME = "afti_fcs/failure"
     TOPIC = topics.FAILURE
@@ -177,13 +203,21 @@ class FailureEvent:
         """Label of the failed surface (e.g. ``right_tail``)."""
         return failure_mode(self.failure_type).surface.label
 
+    @property
+    def failure(self) -> FailureMode:
+        """The failure that happened, a partial one with its effectiveness."""
+        return _failure_with(self.failure_type, self.effectiveness)
+
     def values(self) -> dict[str, object]:
         """The key/values this record travels as."""
-        return {key: getattr(self, key) for key in ("failure_type", "surface", "time_s", "source")}
+        values = {key: getattr(self, key) for key in ("failure_type", "surface", "time_s", "source")}
+        if self.effectiveness is not None:
+            values["effectiveness"] = self.effectiveness
+        return values
 
     def to_msg(self, stamp: int) -> DiagnosticArray:
         """The /afti/failure message (``stamp``: the failure instant, ns)."""
-        description = failure_mode(self.failure_type).description
+        description = self.failure.description
         msg = _array_msg(self.TOPIC, stamp, self.STATUS_NAME, description, self.values(), level=DiagnosticStatus.ERROR)
         msg.status[0].hardware_id = self.surface
         return msg
@@ -191,8 +225,14 @@ class FailureEvent:
     @classmethod
     def from_msg(cls, msg: DiagnosticArray, topic: str = topics.FAILURE.name) -> FailureEvent:
         """The record of a /afti/failure message."""
-        v = _Values(_first_status(msg, topic), topic)
-        return cls(_check_failure_type(v.text("failure_type"), topic), v.number("time_s"), v.text("source"))
+        return cls.from_values(_Values(_first_status(msg, topic), topic), topic)
+
+    @classmethod
+    def from_values(cls, v: _Values, topic: str) -> FailureEvent:
+        """The record of a status' key/values (the event, or an injector status that carries one)."""
+        failure_type = _check_failure_type(v.text("failure_type"), topic)
+        effectiveness = _effectiveness(v, failure_type, topic)
+        return cls(failure_type, v.number("time_s"), v.text("source"), effectiveness)
 
 
 @dataclass(frozen=True)
@@ -224,7 +264,7 @@ class FailureStatus:
             values: dict[str, object] = {"failed": False, "failure_type": self.failure_type, "time_s": "none"}
             return _array_msg(self.TOPIC, stamp, self.STATUS_NAME, "healthy", values)
         values = {"failed": True, **self.failure.values()}
-        message = failure_mode(self.failure_type).description
+        message = self.failure.failure.description
         return _array_msg(self.TOPIC, stamp, self.STATUS_NAME, message, values, level=DiagnosticStatus.ERROR)
 
     @classmethod
@@ -234,7 +274,7 @@ class FailureStatus:
         failure_type = _check_failure_type(v.text("failure_type"), topic)
         if v.text("failed") != "true":
             return cls(failure_type)
-        return cls(failure_type, FailureEvent(failure_type, v.number("time_s"), v.text("source")))
+        return cls(failure_type, FailureEvent.from_values(v, topic))
 
 
 # -- the detector ----------------------------------------------------------------------------------
@@ -254,25 +294,37 @@ class DetectionRecord:
         Its confidence, 0..1 (the hypothesis probability, or the test's margin).
     method : str
         The detection method (``mmae``, ``glr``).
+    effectiveness : float or None
+        A partial failure's effectiveness as the detector estimated it (fraction in
+        (0, 1)); None for the other kinds (and in recordings made before it existed).
     """
 
     failure_type: str
     time_s: float
     confidence: float
     method: str
+    effectiveness: float | None = None
 
     STATUS_NAME = "afti_fcs/fdi"
     TOPIC = topics.DETECTION
 
+    @property
+    def failure(self) -> FailureMode:
+        """The failure named, a partial one with the estimated effectiveness."""
+        return _failure_with(self.failure_type, self.effectiveness)
+
     def values(self) -> dict[str, object]:
         """The key/values this record travels as."""
         mode = failure_mode(self.failure_type)
-        return {"failure_type": self.failure_type, "surface": mode.surface.label, "kind": mode.kind.value,
-                "time_s": self.time_s, "confidence": self.confidence, "method": self.method}  # fmt: skip
+        values = {"failure_type": self.failure_type, "surface": mode.surface.label, "kind": mode.kind.value,
+                  "time_s": self.time_s, "confidence": self.confidence, "method": self.method}  # fmt: skip
+        if self.effectiveness is not None:
+            values["effectiveness"] = self.effectiveness
+        return values
 
     def to_msg(self, stamp: int) -> DiagnosticArray:
         """The /afti/fdi/detection message (``stamp``: the declaring sample, ns)."""
-        mode = failure_mode(self.failure_type)
+        mode = self.failure
         msg = _array_msg(self.TOPIC, stamp, self.STATUS_NAME, f"detected: {mode.description}", self.values(),
                          level=DiagnosticStatus.ERROR)  # fmt: skip
         msg.status[0].hardware_id = mode.surface.label
@@ -281,9 +333,14 @@ class DetectionRecord:
     @classmethod
     def from_msg(cls, msg: DiagnosticArray, topic: str = topics.DETECTION.name) -> DetectionRecord:
         """The record of a detection message."""
-        v = _Values(_first_status(msg, topic), topic)
-        return cls(_check_failure_type(v.text("failure_type"), topic), v.number("time_s"), v.number("confidence"),
-                   v.text("method"))  # fmt: skip
+        return cls.from_values(_Values(_first_status(msg, topic), topic), topic)
+
+    @classmethod
+    def from_values(cls, v: _Values, topic: str) -> DetectionRecord:
+        """The record of a status' key/values (a detection, or a status that carries one)."""
+        failure_type = _check_failure_type(v.text("failure_type"), topic)
+        effectiveness = _effectiveness(v, failure_type, topic)
+        return cls(failure_type, v.number("time_s"), v.number("confidence"), v.text("method"), effectiveness)
 
 
 @dataclass(frozen=True)
@@ -308,8 +365,7 @@ class FdiStatus:
         v = _Values(_first_status(msg, topic), topic)
         if v.text("detected") != "true":
             return cls()
-        return cls(DetectionRecord(_check_failure_type(v.text("failure_type"), topic), v.number("time_s"),
-                                   v.number("confidence"), v.text("method")))  # fmt: skip
+        return cls(DetectionRecord.from_values(v, topic))
 
 
 # -- gains ----------------------------------------------------------------------------------------
@@ -572,10 +628,16 @@ class RunMetadata:
             if values.get(key) not in (None, ""):
                 kwargs[key] = int(_number(values[key], key, where))
         if "failure.failure_type" in values:
+            failure_type = _check_failure_type(values["failure.failure_type"], where)
+            # the failure's own keys, read (and checked) as a message's
+            failure_keys = [KeyValue(key=k.removeprefix("failure."), value=v) for k, v in values.items()
+                            if k.startswith("failure.")]  # fmt: skip
+            failure_values = _Values(DiagnosticStatus(values=failure_keys), f"{where} (failure.*)")
             kwargs["failure"] = FailureEvent(
-                _check_failure_type(values["failure.failure_type"], where),
+                failure_type,
                 _number(values.get("failure.time_s", ""), "failure.time_s", where),
                 values.get("failure.source", ""),
+                _effectiveness(failure_values, failure_type, failure_values.topic),
             )
         gains = []
         for model in sorted({k.split(".", 1)[0] for k in values if k.endswith(".K0")}):

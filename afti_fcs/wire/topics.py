@@ -150,6 +150,9 @@ class Topic:
         Every message's ``header.frame_id``: the frame of a vector in space,
         else a name for what the message is (REP 103 leaves it empty only
         where nothing could be said).
+    switch : str
+        The publisher's bool parameter that turns the topic on ('': always
+        published); a reader must not wait for it unless it is on.
     """
 
     name: str
@@ -158,6 +161,7 @@ class Topic:
     publisher: str
     description: str
     frame_id: str = ""
+    switch: str = ""
 
     @property
     def relative(self) -> str:
@@ -186,6 +190,13 @@ SURFACES = Topic(
     "deflection (rad; thrust: fraction dT) in position and rate (rad/s) in velocity of the 7 effectors; "
     "NaN for a surface floating free",
     frame_id=SURFACES_FRAME,
+)  # fmt: skip
+SURFACE_SENSORS = Topic(
+    "/afti/surface_sensors", JOINT_STATE, SAMPLE_QOS, PLANT_NODE,
+    "only with plant_node's surface_sensors: what position sensors at the six surfaces' hinges read at t_k "
+    "(rad; a floating surface reads 0, its trim), with the sensor-noise profile's surfaces noise, in position; "
+    "stamped as /afti/measurement of the same sample",
+    frame_id=SURFACES_FRAME, switch="surface_sensors",
 )  # fmt: skip
 ACTUATOR_COMMAND = Topic(
     "/afti/actuator_command", JOINT_STATE, SAMPLE_QOS, CONTROLLER_NODE,
@@ -305,7 +316,7 @@ BLEND_NAMES: tuple[str, ...] = ("stick", "lowpassed", "washedout")
 """Entries of /afti/stick/blend."""
 
 AFTI_TOPICS: tuple[Topic, ...] = (
-    MEASUREMENT, STATE, SURFACES, ACTUATOR_COMMAND, REFERENCE, ERROR, INTEGRATOR, TIMING,
+    MEASUREMENT, STATE, SURFACES, SURFACE_SENSORS, ACTUATOR_COMMAND, REFERENCE, ERROR, INTEGRATOR, TIMING,
     GAINS, FAILURE, FAILURE_STATUS, DETECTION, FDI_STATUS, EVIDENCE, EVENTS, TICK, RUN_START, READY, DIAGNOSTICS,
     STICK, STICK_BLEND,
 )  # fmt: skip
@@ -321,9 +332,16 @@ TYPE_NAMES: dict[str, str] = {t.name: t.type_name for t in AFTI_TOPICS} | {CLOCK
 """The interface of each of :data:`RECORDED_TOPIC_NAMES`."""
 
 
-def sample_topics_of(nodes: tuple[str, ...] | list[str]) -> tuple[Topic, ...]:
-    """The per-sample (SAMPLE_QOS) topics that ``nodes`` publish: what a recorder of their run awaits."""
-    return tuple(t for t in AFTI_TOPICS if t.qos == SAMPLE_QOS and t.publisher in nodes)
+def sample_topics_of(nodes: tuple[str, ...] | list[str], switched_on: Iterable[str] = ()) -> tuple[Topic, ...]:
+    """The per-sample (SAMPLE_QOS) topics that ``nodes`` publish: what a recorder of their run awaits.
+
+    A topic with a :attr:`Topic.switch` only if its name is among ``switched_on`` (its publisher's
+    parameter is true): one the publisher does not publish never gets a publisher to wait for.
+    """
+    on = set(switched_on)
+    return tuple(
+        t for t in AFTI_TOPICS if t.qos == SAMPLE_QOS and t.publisher in nodes and (not t.switch or t.name in on)
+    )
 
 
 def producers(topic: Topic) -> tuple[str, ...]:

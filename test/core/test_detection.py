@@ -7,6 +7,8 @@ on its word.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -30,7 +32,7 @@ from afti_fcs.core.errors import ConfigError, SimulationError, UnknownNameError
 from afti_fcs.core.failures import FAILURE_MODES, FailureKind
 from afti_fcs.core.flight_conditions import load_flight_condition
 from afti_fcs.core.indices import Surface
-from afti_fcs.core.plant import AircraftPlant
+from afti_fcs.core.plant import ActuatorOrder, AircraftPlant
 from afti_fcs.core.runs import design_case, simulate_case
 from afti_fcs.core.simulation import SimulationOptions
 
@@ -47,8 +49,9 @@ def design():
     return design_case(load_case("0.9M", "g_command", "healthy"))
 
 
-def _fly(design, *, seed, surface=None, kind=FailureKind.FLOATING, delay_s=0.0, gains=None, limits=False):
+def _fly(design, *, seed, surface=None, kind=FailureKind.FLOATING, delay_s=0.0, gains=None, limits=False, **extra):
     options = SimulationOptions(
+        **extra,
         duration_s=DURATION_S,
         limits=limits,
         failure_time_s=None if surface is None else FAILURE_TIME_S,
@@ -184,17 +187,45 @@ def test_a_failure_changes_only_the_weight_of_its_surface():
     healthy, floating, partial, stuck = build_models(fc, failures=[FAILURE_MODES[n] for n in names])
     plant = AircraftPlant(fc)
     # y = C x + D delta and x1_dot = A x + B delta (AircraftPlant.measure): the surfaces' output is [D; B].
-    np.testing.assert_array_equal(healthy.surface_output, np.vstack([plant.aircraft.D, plant.aircraft.B]))
+    surface_output = np.vstack([plant.aircraft.D, plant.aircraft.B])
+    np.testing.assert_array_equal(healthy.feedthrough, surface_output)
     np.testing.assert_array_equal(healthy.weights, np.ones(7))
     expected = {floating: 0.0, partial: 0.5, stuck: 0.0}  # PARTIAL_EFFECTIVENESS is one half
     for model, weight in expected.items():
         assert model.weights[Surface.RIGHT_TAIL] == weight
         assert np.delete(model.weights, Surface.RIGHT_TAIL).tolist() == [1.0] * 6
+        np.testing.assert_array_equal(model.feedthrough, surface_output * model.weights)
     # Only the jam state of the stuck hypothesis acts, through the tail's column of [D; B].
     jam = stuck.layout.jam
     np.testing.assert_array_equal(stuck.H[:, jam], np.vstack([plant.aircraft.D, plant.aircraft.B])[:, 1])
     assert stuck.Phi[jam, jam] == 1.0
     assert not floating.H[:, jam].any() and not floating.Phi[:, jam].any()
+
+
+def test_surface_sensors_read_the_deflection_zero_or_the_jam_by_hypothesis():
+    """With surface sensors z gains six rows: the actuator model's deflection, 0 when floating, the jam when stuck."""
+    fc = load_flight_condition("0.9M")
+    names = ["right_tail_floating", "right_tail_partial", "right_tail_stuck"]
+    plain = build_models(fc, failures=[FAILURE_MODES[n] for n in names])
+    healthy, floating, partial, stuck = build_models(
+        fc, failures=[FAILURE_MODES[n] for n in names], surface_sensors=True
+    )
+    rows = slice(14, 20)
+    assert healthy.n_measurements == 20 and healthy.surface_sensors and not plain[0].surface_sensors
+    sensors = np.hstack([np.eye(6), np.zeros((6, 1))])  # thrust has no position sensor
+    np.testing.assert_array_equal(healthy.feedthrough[rows], sensors)
+    np.testing.assert_array_equal(partial.feedthrough[rows], sensors)  # a partial surface still moves
+    for model in (floating, stuck):
+        lost = sensors.copy()
+        lost[Surface.RIGHT_TAIL] = 0.0
+        np.testing.assert_array_equal(model.feedthrough[rows], lost)
+    assert stuck.H[rows, stuck.layout.jam].tolist() == [0.0, 1.0, 0.0, 0.0, 0.0, 0.0]
+    # The aircraft rows are those of the model without sensors; R's new diagonal is the profile's surfaces.
+    for with_sensors, without in zip((healthy, floating, partial, stuck), plain):
+        np.testing.assert_array_equal(with_sensors.feedthrough[:14], without.feedthrough)
+        np.testing.assert_array_equal(with_sensors.H[:14], without.H)
+    tail_var = 8.727e-4**2 + 2.131e-4**2 / 12.0  # config/disturbances.yaml, default profile
+    assert healthy.R[15, 15] == pytest.approx(tail_var, rel=1e-12)
 
 
 @pytest.mark.parametrize(
@@ -235,6 +266,63 @@ def test_surface_limits_are_flown_by_the_actuator_model(design):
     detection, _ = detect_run(failed, limited)
     assert detection is not None and detection.failure is FAILURE_MODES["right_tail_floating"]
     assert detection.time_s - FAILURE_TIME_S <= 0.1
+
+
+@pytest.mark.parametrize("effectiveness", [0.2, 0.8])
+def test_a_partial_failure_is_isolated_with_how_much_is_left(design, effectiveness):
+    """GLR tests a grid of losses and estimates the one it finds: the redesign is for that effectiveness."""
+    fly = {"surface": Surface.RIGHT_TAIL, "kind": FailureKind.PARTIAL, "failure_effectiveness": effectiveness}
+    run = _fly(design, seed=61, **fly)
+    detection, _ = detect_run(run, make_detector("glr", "0.9M"))
+    assert detection is not None and detection.failure.name == "right_tail_partial"
+    assert detection.failure.effectiveness == pytest.approx(effectiveness, abs=0.05)
+    assert T - 1e-9 <= detection.time_s - FAILURE_TIME_S <= 0.1
+    # One loss, the hypothesis' own 0.5, fits an 80 % tail worse than another failure does (here: stuck).
+    if effectiveness == 0.8:
+        one_loss = dataclasses.replace(load_detection_config().glr, partial_losses=(0.5,))
+        single, _ = detect_run(run, make_detector("glr", "0.9M", settings=one_loss))
+        assert single is None or single.failure.name != "right_tail_partial"
+    # In the loop: the controller swaps to the six-surface design for the effectiveness the detector found.
+    closed = simulate_case(
+        design.case,
+        SimulationOptions(
+            duration_s=DURATION_S, failure_time_s=FAILURE_TIME_S, failed_surface=Surface.RIGHT_TAIL,
+            failure_kind=FailureKind.PARTIAL, failure_effectiveness=effectiveness,
+            disturbances=Disturbances(seed=61, turbulence="moderate", sensor_noise="default"),
+        ),
+        design=design,
+        detector=make_detector("glr", "0.9M"),
+    )  # fmt: skip
+    assert closed.info["designed_for"].effectiveness == pytest.approx(effectiveness, abs=0.05)
+    assert closed.active[-1] == "failed"
+
+
+def test_the_fourth_order_actuators_of_eq_2_38_are_flown_by_the_actuator_model(design):
+    """Eq. 2-38's actuators lag more than Eq. 2-39's: a detector must model the ones the aircraft has.
+
+    The thesis gains are unstable with them at 0.9M; the delay-tolerant design flies them (d = T).
+    """
+    gains = case_gains(design.case, T)
+    fourth = {"actuator_order": ActuatorOrder.FOURTH}
+    healthy = _fly(design, seed=51, delay_s=T, gains=gains, **fourth)
+    fc = load_flight_condition("0.9M")
+    matched = ActuatorModel(fc, period_s=T, computation_delay_s=T, actuator_order=ActuatorOrder.FOURTH)
+    second = ActuatorModel(fc, period_s=T, computation_delay_s=T)
+    np.testing.assert_allclose(
+        [matched.step(u).deflection for u in healthy.command], healthy.deflection, rtol=0.0, atol=1e-9
+    )
+    # The second-order chains misread every surface by more than the 0.12 deg a tail needs to show in one sample.
+    misread = np.abs([second.step(u).deflection for u in healthy.command] - healthy.deflection)
+    assert np.degrees(misread[:, : Surface.THRUST].max(axis=0)).min() > 0.25
+    failed = _fly(design, seed=52, surface=Surface.RIGHT_TAIL, delay_s=T, gains=gains, **fourth)
+    for method in METHODS:
+        detector = make_detector(method, fc, computation_delay_s=T, actuator_order="fourth")
+        assert detect_run(healthy, detector)[0] is None
+        detection, _ = detect_run(failed, detector)
+        assert detection is not None and detection.failure is FAILURE_MODES["right_tail_floating"]
+        assert T - 1e-9 <= detection.time_s - FAILURE_TIME_S <= 0.1
+    with pytest.raises(UnknownNameError, match="unknown actuator order 'third'; expected one of second, fourth"):
+        make_detector("glr", fc, actuator_order="third")
 
 
 @pytest.mark.parametrize("method", METHODS, ids=IDS)
@@ -293,6 +381,34 @@ def test_bad_inputs_are_refused(detectors, y, x1dot, command, match):
         detector.update(0, y, x1dot, command)
 
 
+@pytest.fixture(scope="module")
+def sensing_detectors():
+    return {m: make_detector(m, "0.9M", surface_sensors=True) for m in METHODS}
+
+
+@pytest.mark.parametrize("method", METHODS, ids=IDS)
+def test_with_surface_sensors_healthy_runs_stay_quiet_and_the_floating_tail_is_found(
+    sensing_detectors, healthy_runs, right_tail_floating, method
+):
+    detector = sensing_detectors[method]
+    for run in healthy_runs:
+        assert detect_run(run, detector)[0] is None
+    detection, _ = detect_run(right_tail_floating, detector)
+    assert detection is not None and detection.failure is FAILURE_MODES["right_tail_floating"]
+    assert T - 1e-9 <= detection.time_s - FAILURE_TIME_S <= 0.1
+
+
+def test_a_detector_with_surface_sensors_needs_their_readings(sensing_detectors, right_tail_floating):
+    detector = sensing_detectors[DetectionMethod.GLR]
+    detector.reset()
+    with pytest.raises(SimulationError, match="reads the surface position sensors: give their 6 readings"):
+        detector.update(0, np.zeros(6), np.zeros(8), np.zeros(7))
+    with pytest.raises(SimulationError, match="'surfaces' must have 6 entries, found 7"):
+        detector.update(0, np.zeros(6), np.zeros(8), np.zeros(7), np.zeros(7))
+    with pytest.raises(ConfigError, match="the run has no surface sensor readings"):
+        detect_run(dataclasses.replace(right_tail_floating, surface_measured=None), detector)
+
+
 def test_unknown_method_and_mismatched_settings_are_refused():
     with pytest.raises(UnknownNameError, match="unknown detection method 'kalman'; expected one of mmae, glr"):
         make_detector("kalman", "0.9M")
@@ -312,13 +428,19 @@ def test_unknown_method_and_mismatched_settings_are_refused():
             "window_samples must be >= 1",
         ),
         (
+            lambda: GLRSettings(
+                threshold=9.0, isolation_margin=1.0, window_samples=5, kind_wait_samples=0, partial_losses=(0.5, 1.0)
+            ),
+            r"partial_losses must be a non-empty list of numbers in \(0, 1\), found \(0.5, 1.0\)",
+        ),
+        (
             lambda: MMAESettings(
                 probability_floor=1e-9, declare_probability=0.4, confirm_samples=2, stuck_walk_rad_per_sqrt_s=0.0
             ),
             r"declare_probability must be in \(0.5, 1\), found 0.4",
         ),
     ],
-    ids=["glr-threshold", "glr-window", "mmae-probability"],
+    ids=["glr-threshold", "glr-window", "glr-partial-loss", "mmae-probability"],
 )
 def test_settings_out_of_range_are_refused(make, match):
     with pytest.raises(ConfigError, match=match):
@@ -361,8 +483,17 @@ def test_a_candidate_subset_orders_the_evidence(right_tail_floating):
             ConfigError,
             "'window_samples' must be an integer, found 2.5",
         ),
+        (
+            "default_method: glr\n"
+            "mmae: {probability_floor: 1.0e-10, declare_probability: 0.99, confirm_samples: 3,"
+            " stuck_walk_rad_per_sqrt_s: 1.0e-3}\n"
+            "glr: {threshold: 25.0, isolation_margin: 7.0, window_samples: 50, kind_wait_samples: 5,"
+            " partial_losses: 0.5}\n",
+            ConfigError,
+            "'partial_losses' must be a non-empty list of numbers in \\(0, 1\\), found 0.5",
+        ),
     ],
-    ids=["missing-section", "unknown-method", "non-integer-window"],
+    ids=["missing-section", "unknown-method", "non-integer-window", "scalar-partial-losses"],
 )
 def test_a_bad_detection_file_is_refused_naming_it(tmp_path, text, error, match):
     path = tmp_path / "detection.yaml"

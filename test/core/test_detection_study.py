@@ -55,3 +55,18 @@ def test_a_healthy_run_stays_quiet_and_the_thesis_failure_is_found():
     assert quiet.detected is None and not quiet.false_alarm
     found = fly(StudyRun("0.9M", "g_command", "right_tail_floating", 1.5, 10_003), method="default")
     assert found.isolated and 0.0 <= found.latency_s <= 0.25  # the issue's p95 goal for this failure
+
+
+def test_surface_sensors_see_a_jammed_tail_before_its_force_does():
+    """0.6M pitch pointing, right tail jammed 0.5 s in: the study's slowest stuck-tail run without sensors.
+
+    Without sensors the jam shows only through the moment of the tail's missing motion, which must
+    outgrow moderate turbulence; a position sensor shows the tail not following its command as soon
+    as the command has moved it a few sensor stds (0.05 deg, config/disturbances.yaml).
+    """
+    run = StudyRun("0.6M", "pitch_pointing", "right_tail_stuck", 0.5, 10_066)
+    without = fly(run, method="glr")
+    with_sensors = fly(run, method="glr", surface_sensors=True)
+    assert without.isolated and with_sensors.isolated
+    assert with_sensors.latency_s < without.latency_s - 0.05
+    assert with_sensors.latency_s <= 0.06 + 1e-9

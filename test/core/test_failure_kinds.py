@@ -109,3 +109,27 @@ def test_surface_that_cannot_move_is_dropped_from_the_redesign(kind):
     assert design.plant.model.input_names == tuple(
         f"{s}_i" for s in ("left_tail", "right_tail", "right_flaperon", "left_flaperon", "canard", "thrust")
     )
+
+
+@pytest.mark.parametrize("kind", [FailureKind.FLOATING, FailureKind.STUCK, FailureKind.PARTIAL])
+def test_surface_position_sensors_read_what_the_surface_does(healthy, kind):
+    """Perfect sensors: the deflection of a working surface; a stuck one's frozen value; a floating one its trim, 0.
+
+    The floating tail of the thesis makes no force perturbation, the aircraft of a tail held at trim
+    (test_stuck_at_trim_is_floating), so its sensor reads 0 while the actuator behind it follows the command.
+    """
+    run = _fly(healthy, kind)
+    sensed = run.surface_measured
+    assert sensed.shape == (len(run.t_s), 6)
+    tail = Surface.RIGHT_TAIL
+    others = [s for s in range(6) if s != tail]
+    assert_allclose(sensed[:, others], run.deflection[:, others], rtol=0, atol=0)
+    before, after = slice(0, K_FAILURE + 1), slice(K_FAILURE + 1, None)
+    assert_allclose(sensed[before, tail], run.deflection[before, tail], rtol=0, atol=0)
+    assert abs(np.degrees(sensed[K_FAILURE, tail])) > 1.0  # off trim at the failure, or the test says nothing
+    expected = {
+        FailureKind.FLOATING: np.zeros(len(run.t_s) - K_FAILURE - 1),
+        FailureKind.STUCK: np.full(len(run.t_s) - K_FAILURE - 1, run.deflection[K_FAILURE, tail]),
+        FailureKind.PARTIAL: run.deflection[after, tail],
+    }[kind]
+    assert_allclose(sensed[after, tail], expected, rtol=0, atol=0)

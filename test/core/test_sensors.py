@@ -14,6 +14,7 @@ from afti_fcs.core.errors import ConfigError, UnknownNameError
 from afti_fcs.core.indices import Output, State
 from afti_fcs.core.sensors import (
     BLOCK_SAMPLES,
+    SURFACE_SENSOR_NAMES,
     X1DOT_NAMES,
     Y_NAMES,
     NoiseSource,
@@ -146,3 +147,39 @@ def test_bad_values_and_files(tmp_path, default):
     path.write_text(yaml.safe_dump(data))
     with pytest.raises(ConfigError, match=rf"{re.escape(str(path))}: sensors.default.x1dot.q_dot: missing key 'std'"):
         read_sensor_noise(path, "default")
+
+
+def test_surface_position_sensors_values_noise_and_own_stream(default):
+    tactical = load_sensor_noise("default")
+    # 0.05 deg white, a 12-bit step over Table 3-1's travel: tails +/-25, flaperons +/-20, rudder +/-30, canards +/-27
+    np.testing.assert_allclose(tactical.std_surface, math.radians(0.05), rtol=1e-3)
+    travel_deg = np.array([50.0, 50.0, 40.0, 40.0, 60.0, 54.0])
+    np.testing.assert_allclose(tactical.quantum_surface, np.radians(travel_deg / 4096), rtol=1e-3)
+    assert SURFACE_SENSOR_NAMES == ("left_tail", "right_tail", "left_flaperon", "right_flaperon", "rudder", "canard")
+    assert not load_sensor_noise("off").std_surface.any()
+    source = NoiseSource(tactical, seed=5)
+    truth = np.radians([1.0, -2.0, 3.0, 0.0, 5.0, -1.0])
+    readings = np.array([source.corrupt_surfaces(k, truth) for k in range(N // 10)])
+    expected = np.sqrt(tactical.std_surface**2 + tactical.quantum_surface**2 / 12.0)
+    np.testing.assert_allclose((readings - truth).std(axis=0), expected, rtol=0.05)
+    assert abs((readings - truth).mean()) < 4 * math.radians(0.05) / math.sqrt(readings.size)
+    steps = readings / tactical.quantum_surface
+    np.testing.assert_allclose(steps, np.round(steps), atol=1e-9)  # on the converter's grid
+    # The surfaces have their own stream: the y and x1_dot noise of a seed does not change with them.
+    y, x = NoiseSource(tactical, seed=5).corrupt(3, np.zeros(6), np.zeros(8))
+    fresh = NoiseSource(tactical, seed=5)
+    fresh.corrupt_surfaces(3, truth)
+    assert np.array_equal(fresh.corrupt(3, np.zeros(6), np.zeros(8))[0], y)
+    with pytest.raises(ConfigError, match="expected 6 surface positions"):
+        source.corrupt_surfaces(0, np.zeros(7))
+
+
+def test_a_profile_without_surfaces_reads_them_perfectly_and_an_unknown_section_is_refused(tmp_path):
+    data = yaml.safe_load((config_dir() / "disturbances.yaml").read_text())
+    data["sensors"]["default"].pop("surfaces")
+    data["sensors"]["mems"]["surface"] = data["sensors"]["mems"].pop("surfaces")
+    path = tmp_path / "disturbances.yaml"
+    path.write_text(yaml.safe_dump(data))
+    assert not read_sensor_noise(path, "default").std_surface.any()
+    with pytest.raises(ConfigError, match=r"sensors.mems: unknown section\(s\) surface; expected y, x1dot, surfaces"):
+        read_sensor_noise(path, "mems")

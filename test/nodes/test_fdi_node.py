@@ -5,6 +5,9 @@ right tail floating at 2 s, Table 3-1 limits on in the plant and in the detector
 moderate turbulence, tactical-IMU noise, seed 1):
 the injector tells only the plant; fdi_node must find the failure from the measurement and the
 commands, and the lockstep run must be the batch run with the same detector in the loop (1e-9).
+The same on an aircraft with surface position sensors
+(g_command_failure_detect_surface_sensors_lockstep.yaml): the plant publishes what they read and
+fdi_node reads them too.
 """
 
 from __future__ import annotations
@@ -14,8 +17,11 @@ import pytest
 from support.loops import relative_error
 from support.process import PARAMS, fly
 
+from afti_fcs.core.errors import ConfigError
+from afti_fcs.core.sensors import SURFACE_SENSOR_NAMES, load_sensor_noise
 from afti_fcs.core.units import states_from_si
-from afti_fcs.graph.demo import batch_result
+from afti_fcs.graph.demo import batch_result, fly_recorded, recorded_graph
+from afti_fcs.recording.reader import open_recording
 from afti_fcs.wire import topics
 from afti_fcs.wire.records import DetectionRecord, EventKind, GainSet
 
@@ -24,6 +30,8 @@ pytestmark = pytest.mark.graph
 T_NS = 20_000_000
 REL = 1e-9  # issue 11: lockstep with fdi_node reproduces the batch detector run within 1e-9 (same seed)
 PARAMS_FILE = PARAMS / "demo" / "g_command_failure_detect_lockstep.yaml"
+SENSORS_FILE = PARAMS / "demo" / "g_command_failure_detect_surface_sensors_lockstep.yaml"
+FAILURE_K = 100  # the right tail floats from t = 2 s: sample 100 is measured before it does
 
 
 @pytest.fixture(scope="module")
@@ -36,8 +44,26 @@ def detect_run(tmp_path_factory):
         )
 
 
-def test_the_detector_finds_the_floating_right_tail_and_the_controller_swaps_on_its_word(detect_run):
-    run = detect_run
+@pytest.fixture(scope="module")
+def sensors_run(tmp_path_factory):
+    import domain_coordinator
+
+    with domain_coordinator.domain_id() as domain:
+        return fly(
+            SENSORS_FILE, domain, tmp_path_factory.mktemp("sensors"), nodes=(*topics.CONTROL_NODES, topics.FDI_NODE)
+        )
+
+
+@pytest.fixture(params=["plain", "surface_sensors"])
+def detected(request):
+    """(params file, run) of each scenario: without and with the surface position sensors (flown when asked)."""
+    if request.param == "plain":
+        return PARAMS_FILE, request.getfixturevalue("detect_run")
+    return SENSORS_FILE, request.getfixturevalue("sensors_run")
+
+
+def test_the_detector_finds_the_floating_right_tail_and_the_controller_swaps_on_its_word(detected):
+    _params, run = detected
     run.assert_clean()
     (detection,) = [DetectionRecord.from_msg(m) for m in run.collector.got(topics.DETECTION)]
     assert detection.failure_type == "right_tail_floating"
@@ -51,8 +77,9 @@ def test_the_detector_finds_the_floating_right_tail_and_the_controller_swaps_on_
     assert detected and detected[0].details["source"] == "detector"
 
 
-def test_lockstep_with_the_detector_is_the_batch_run_with_it(detect_run):
-    batch, _case = batch_result(PARAMS_FILE, "keep")
+def test_lockstep_with_the_detector_is_the_batch_run_with_it(detected):
+    params, detect_run = detected
+    batch, _case = batch_result(params, "keep")
     n = len(batch.t_s)
     stamps, x_si = detect_run.collector.vectors(topics.STATE)
     np.testing.assert_array_equal(stamps, np.arange(n) * T_NS)
@@ -68,3 +95,56 @@ def test_lockstep_with_the_detector_is_the_batch_run_with_it(detect_run):
     names = detect_run.collector.got(topics.EVIDENCE)[0].name
     expected = np.array([[step[h] for h in names] for step in batch.info["evidence"]])
     assert relative_error(evidence, expected) < REL
+
+
+def test_without_surface_sensors_the_plant_publishes_none(detect_run):
+    assert detect_run.collector.count(topics.SURFACE_SENSORS) == 0
+
+
+def test_the_plant_publishes_the_surface_sensors_every_sample_as_the_batch_run_reads_them(sensors_run):
+    batch, _case = batch_result(SENSORS_FILE, "keep")
+    n = len(batch.t_s)
+    # once per sample, stamped as that sample's measurement
+    stamps, readings = sensors_run.collector.vectors(topics.SURFACE_SENSORS)
+    np.testing.assert_array_equal(stamps, np.arange(n) * T_NS)
+    np.testing.assert_array_equal(stamps, sensors_run.collector.vectors(topics.MEASUREMENT)[0])
+    (first,) = {tuple(m.name) for m in sensors_run.collector.got(topics.SURFACE_SENSORS)}
+    assert first == SURFACE_SENSOR_NAMES
+    assert {m.header.frame_id for m in sensors_run.collector.got(topics.SURFACE_SENSORS)} == {topics.SURFACES_FRAME}
+    assert relative_error(readings, batch.surface_measured) < REL
+    # the floating right tail reads its trim, 0, within the sensor's noise; the working left tail moves
+    right = SURFACE_SENSOR_NAMES.index("right_tail")
+    std = load_sensor_noise("default").std_surface[right]
+    after = readings[FAILURE_K + 1 :]
+    assert np.all(np.abs(after[:, right]) < 6 * std)
+    assert np.abs(after[:, SURFACE_SENSOR_NAMES.index("left_tail")]).max() > 100 * std
+
+
+def test_the_recorder_awaits_the_surface_sensors_only_where_the_plant_publishes_them(tmp_path):
+    def awaited(params_file, overrides=None) -> list[str]:
+        graph = recorded_graph(params_file, tmp_path / "run.mcap", tmp_path / "logs", overrides=overrides,
+                               extra_nodes=(topics.FDI_NODE,))  # fmt: skip
+        (recorder,) = [spec for spec in graph.specs if spec.node_name == topics.RECORDER_NODE]
+        return recorder.overrides["await_topics"].strip("[]").split(", ")
+
+    assert topics.SURFACE_SENSORS.name in awaited(SENSORS_FILE)
+    # not published: awaiting it would hold the run's start until the plant's startup timeout
+    assert topics.SURFACE_SENSORS.name not in awaited(PARAMS_FILE)
+    assert topics.SURFACE_SENSORS.name not in awaited(SENSORS_FILE, {topics.PLANT_NODE: {"surface_sensors": "false"}})
+    assert topics.SURFACE_SENSORS.name in awaited(PARAMS_FILE, {topics.PLANT_NODE: {"surface_sensors": "true"}})
+    assert topics.MEASUREMENT.name in awaited(PARAMS_FILE)
+
+
+@pytest.mark.usefixtures("ros_environ")
+def test_the_recorder_records_the_surface_sensors_once_per_sample(tmp_path):
+    # afti-fcs demo's way: the recorder awaits the topic (it is published), the run starts and is recorded whole
+    run = fly_recorded(SENSORS_FILE, tmp_path / "run.mcap", tmp_path / "logs", extra_nodes=(topics.FDI_NODE,))
+    rec = open_recording(run.mcap)
+    assert rec.finished
+    counts = rec.counts()
+    assert counts.get(topics.MEASUREMENT.name) == counts.get(topics.SURFACE_SENSORS.name) == 301  # 6 s at 50 Hz
+
+
+def test_the_batch_twin_refuses_a_detector_reading_sensors_the_plant_does_not_publish():
+    with pytest.raises(ConfigError, match="surface_sensors is false"):
+        batch_result(SENSORS_FILE, "keep", plant_overrides={"surface_sensors": False})

@@ -40,7 +40,7 @@ START_TIMEOUT_S = 60.0
 
 AFTI_TOPICS = (
     topics.MEASUREMENT, topics.STATE, topics.SURFACES, topics.ACTUATOR_COMMAND, topics.REFERENCE,
-    topics.ERROR, topics.INTEGRATOR, topics.TIMING,
+    topics.ERROR, topics.INTEGRATOR, topics.TIMING, topics.SURFACE_SENSORS,
     topics.GAINS, topics.FAILURE, topics.EVENTS, topics.READY, topics.DIAGNOSTICS, topics.DETECTION, topics.EVIDENCE,
 )  # fmt: skip
 """What :func:`fly`'s collector hears: every per-sample and every status topic of the loop."""

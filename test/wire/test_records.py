@@ -9,16 +9,19 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from diagnostic_msgs.msg import DiagnosticArray
+from diagnostic_msgs.msg import DiagnosticArray, KeyValue
 from rclpy.serialization import deserialize_message, serialize_message
 
 from afti_fcs.core.cases import load_case
 from afti_fcs.core.errors import MessageError
+from afti_fcs.core.failures import FAILURE_MODES, PARTIAL_EFFECTIVENESS
 from afti_fcs.core.runs import design_case
 from afti_fcs.wire.records import (
+    DetectionRecord,
     EventKind,
     FailureEvent,
     FailureStatus,
+    FdiStatus,
     GainSet,
     Ready,
     RunEvent,
@@ -50,12 +53,68 @@ def test_failure_event_round_trip():
     assert back.surface == "right_tail"
 
 
+def test_detection_round_trip_carries_a_partial_failures_estimated_effectiveness():
+    partial = DetectionRecord("rudder_partial", 2.04, 0.97, "glr", effectiveness=0.27)
+    floating = DetectionRecord("right_tail_floating", 2.02, 1.0, "glr")
+    for record in (partial, floating):
+        assert DetectionRecord.from_msg(_through_cdr(record.to_msg(2_040_000_000))) == record
+        assert FdiStatus.from_msg(_through_cdr(FdiStatus(record).to_msg(2_060_000_000))).detection == record
+    assert partial.failure.effectiveness == 0.27 and partial.failure.name == "rudder_partial"
+    assert floating.failure.effectiveness == 0.0
+    bad = DetectionRecord("right_tail_floating", 2.02, 1.0, "glr", effectiveness=0.5).to_msg(0)
+    with pytest.raises(MessageError, match="'effectiveness' must be in \\(0, 1\\) and only for a partial failure"):
+        DetectionRecord.from_msg(bad)
+
+
 def test_failure_status_round_trip_healthy_and_failed():
     healthy = FailureStatus("right_tail_floating")
     failed = FailureStatus("right_tail_floating", FailureEvent("right_tail_floating", 2.01, "service"))
     assert FailureStatus.from_msg(_through_cdr(healthy.to_msg(0))) == healthy
     back = FailureStatus.from_msg(_through_cdr(failed.to_msg(2_020_000_000)))
     assert back == failed and back.failed and not healthy.failed
+
+
+def test_a_partial_failure_event_and_status_carry_its_effectiveness():
+    event = FailureEvent("right_tail_partial", 2.0, "scheduled", effectiveness=0.8)
+    msg = _through_cdr(event.to_msg(2_000_000_000))
+    assert FailureEvent.from_msg(msg) == event
+    assert event.failure == FAILURE_MODES["right_tail_partial"].with_effectiveness(0.8)
+    assert msg.status[0].message == event.failure.description  # "right tail at 80% effectiveness ..."
+    status = FailureStatus("right_tail_partial", event)
+    back = FailureStatus.from_msg(_through_cdr(status.to_msg(2_000_000_000)))
+    assert back == status and back.failure.failure.effectiveness == 0.8
+    # the other kinds have no effectiveness: no key travels
+    floating = FailureEvent("right_tail_floating", 2.0, "scheduled").to_msg(0)
+    assert "effectiveness" not in {kv.key for kv in floating.status[0].values}
+
+
+def test_a_partial_failure_from_an_older_sender_without_the_key_is_at_the_default_effectiveness():
+    event = FailureEvent("right_tail_partial", 2.0, "scheduled").to_msg(0)
+    status = FailureStatus("right_tail_partial", FailureEvent("right_tail_partial", 2.0, "scheduled")).to_msg(0)
+    for msg in (event, status):
+        assert "effectiveness" not in {kv.key for kv in msg.status[0].values}
+    back = FailureEvent.from_msg(_through_cdr(event))
+    assert back.effectiveness is None and back.failure.effectiveness == PARTIAL_EFFECTIVENESS
+    assert FailureStatus.from_msg(_through_cdr(status)).failure.failure == FAILURE_MODES["right_tail_partial"]
+
+
+@pytest.mark.parametrize(
+    ("failure_type", "value", "match"),
+    [
+        ("right_tail_partial", "1.0", "'effectiveness' must be in \\(0, 1\\)"),
+        ("right_tail_partial", "0.0", "'effectiveness' must be in \\(0, 1\\)"),
+        ("right_tail_partial", "nan", "'effectiveness' must be in \\(0, 1\\)"),
+        ("right_tail_partial", "most", "key 'effectiveness' should be a number"),
+        ("right_tail_floating", "0.5", "only for a partial failure, found 0.5 for right_tail_floating"),
+    ],
+    ids=["one", "zero", "nan", "text", "floating"],
+)
+def test_a_bad_failure_effectiveness_is_refused(failure_type, value, match):
+    event = FailureEvent(failure_type, 2.0, "scheduled")
+    for record, msg in ((FailureEvent, event.to_msg(0)), (FailureStatus, FailureStatus(failure_type, event).to_msg(0))):
+        msg.status[0].values.append(KeyValue(key="effectiveness", value=value))
+        with pytest.raises(MessageError, match=f"{record.TOPIC.name}: .*{match}"):
+            record.from_msg(msg)
 
 
 def test_gain_set_round_trip_is_exact(gains):
@@ -90,6 +149,15 @@ def test_run_metadata_round_trip(gains):
     assert all(isinstance(v, str) for v in values.values())
     assert values["healthy.K0"].startswith("[[")  # flat keys, readable in any MCAP tool
     assert RunMetadata.from_metadata(values) == record
+
+
+def test_run_metadata_keeps_a_partial_failures_effectiveness():
+    record = RunMetadata(failure=FailureEvent("rudder_partial", 2.0, "service", effectiveness=0.3))
+    values = record.to_metadata()
+    assert values["failure.effectiveness"] == "0.3"
+    assert RunMetadata.from_metadata(values) == record
+    with pytest.raises(MessageError, match="key 'effectiveness' must be in"):
+        RunMetadata.from_metadata({**values, "failure.effectiveness": "1.5"})
 
 
 def test_merged_lays_later_fields_over_earlier():

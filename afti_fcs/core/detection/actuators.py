@@ -3,9 +3,10 @@
 The actuators are driven only by the commands, which the flight computer computed, so
 their deflections are known without sensing them (analytical redundancy): the detector
 runs the same actuator chains as :class:`~afti_fcs.core.plant.AircraftPlant` (the
-72/(s+72) external part, then the 20/(s+20) lag whose state is the deflection; thrust
-1000/(s+1000) then 1/(s+1)) from the command history, with the Table 3-1 position and
-rate limits when the run flies them.
+72/(s+72) external part, then the 20/(s+20) lag whose state is the deflection, Eq. 2-39;
+or the fourth-order chains of Eq. 2-38 when the plant flies them; thrust 1000/(s+1000)
+then 1/(s+1)) from the command history, with the Table 3-1 position and rate limits
+when the run flies them.
 
 Per period k it gives what the aircraft-state recursion needs: the deflections at the
 sample, and each surface's contribution to the aircraft state at the next sample::
@@ -32,7 +33,7 @@ import scipy.integrate
 from afti_fcs.core.errors import SimulationError
 from afti_fcs.core.flight_conditions import FlightCondition
 from afti_fcs.core.indices import N_AIRCRAFT_STATES, N_SURFACES, OutputVariant
-from afti_fcs.core.plant import AircraftPlant, SurfaceLimits
+from afti_fcs.core.plant import ActuatorOrder, AircraftPlant, SurfaceLimits
 from afti_fcs.core.porter import zoh
 from afti_fcs.core.simulation import PlantStepper, delay_split
 
@@ -70,6 +71,8 @@ class ActuatorModel:
         d >= 0 (s): the command of sample k acts from t_k + d.
     limits : SurfaceLimits or None
         Position and rate limits (Table 3-1), or None for the linear actuators.
+    actuator_order : ActuatorOrder
+        The actuator chains: Eq. 2-39 (second order, the thesis' and the default) or Eq. 2-38.
     """
 
     def __init__(
@@ -80,8 +83,9 @@ class ActuatorModel:
         period_s: float,
         computation_delay_s: float = 0.0,
         limits: SurfaceLimits | None = None,
+        actuator_order: ActuatorOrder = ActuatorOrder.SECOND,
     ) -> None:
-        plant = AircraftPlant(fc, variant=variant, limits=limits)
+        plant = AircraftPlant(fc, variant=variant, limits=limits, actuator_order=actuator_order)
         self.plant = plant
         self.period_s = float(period_s)
         self.limits = limits

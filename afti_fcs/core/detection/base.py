@@ -3,8 +3,10 @@
 A detector is stepped once per sample k = 0, 1, 2, ... with what the flight computer
 has at that sample: the measurement (y, x1_dot) of sample k and the physical surface
 command it computed from it (which reaches the surfaces at t_k + the computation
-delay). It answers with its evidence for every hypothesis and, once it has declared,
-the latched :class:`Detection`. No randomness inside: the same inputs give the same
+delay), and the surface position sensors' reading of sample k where the detector was
+built with them (otherwise it ignores them: analytical redundancy alone). It answers
+with its evidence for every hypothesis and, once it has declared, the latched
+:class:`Detection`. No randomness inside: the same inputs give the same
 outputs, bit for bit.
 """
 
@@ -20,6 +22,7 @@ from afti_fcs.core.detection.hypotheses import HEALTHY
 from afti_fcs.core.errors import ConfigError, SimulationError
 from afti_fcs.core.failures import FailureMode
 from afti_fcs.core.indices import N_AIRCRAFT_STATES, N_OUTPUTS, N_SURFACES
+from afti_fcs.core.sensors import N_SURFACE_SENSORS
 
 
 class DetectionMethod(str, Enum):
@@ -38,7 +41,8 @@ class Detection:
     Attributes
     ----------
     failure : FailureMode
-        The failure isolated (surface and kind).
+        The failure isolated (surface and kind); a partial one with the effectiveness
+        the method estimated (GLR), or its hypothesis' (MMAE).
     time_s : float
         Time of the sample at which it was declared, k T (s).
     confidence : float
@@ -71,6 +75,10 @@ class DetectorStep:
     new: bool = False
 
 
+Candidate = tuple[int, float] | tuple[int, float, FailureMode | None]
+"""What a method's step proposes to declare: (failure index, confidence[, the failure as estimated])."""
+
+
 def _vector(value: np.ndarray, n: int, what: str) -> np.ndarray:
     arr = np.asarray(value, dtype=float).reshape(-1)
     if arr.shape != (n,):
@@ -93,6 +101,8 @@ class FailureDetector(abc.ABC):
         The failure hypotheses (the names after ``healthy``).
     period_s : float
         Sampling period T (s).
+    surface_sensors : bool
+        Whether the detector reads the six surface position sensors.
     """
 
     def __init__(
@@ -101,6 +111,8 @@ class FailureDetector(abc.ABC):
         hypotheses: tuple[str, ...],
         failures: tuple[FailureMode, ...],
         period_s: float,
+        *,
+        surface_sensors: bool = False,
     ) -> None:
         if hypotheses != (HEALTHY, *(f.name for f in failures)):
             raise ConfigError(f"detector hypotheses must be '{HEALTHY}' then the failures; found {hypotheses}")
@@ -108,6 +120,7 @@ class FailureDetector(abc.ABC):
         self.hypotheses = hypotheses
         self.failures = failures
         self.period_s = float(period_s)
+        self.surface_sensors = bool(surface_sensors)
         self._next = 0
         self._detection: Detection | None = None
 
@@ -116,7 +129,9 @@ class FailureDetector(abc.ABC):
         """The latched detection, None before the detector declares."""
         return self._detection
 
-    def update(self, k: int, y: np.ndarray, x1dot: np.ndarray, command: np.ndarray) -> DetectorStep:
+    def update(
+        self, k: int, y: np.ndarray, x1dot: np.ndarray, command: np.ndarray, surfaces: np.ndarray | None = None
+    ) -> DetectorStep:
         """Take sample ``k``: its measurement and the command computed from it.
 
         Parameters
@@ -130,11 +145,16 @@ class FailureDetector(abc.ABC):
         command : numpy.ndarray
             (7,) physical surface commands of :class:`~afti_fcs.core.indices.Surface`
             computed at sample k (rad; thrust dT).
+        surfaces : numpy.ndarray, optional
+            (6,) surface position sensors at sample k (rad), in the order of
+            :data:`~afti_fcs.core.sensors.SURFACE_SENSOR_NAMES`; read only by a detector
+            built with ``surface_sensors``, which needs them.
 
         Raises
         ------
         SimulationError
-            ``k`` is not the next sample, or an input has the wrong length or is not finite.
+            ``k`` is not the next sample, an input has the wrong length or is not finite,
+            or a detector with surface sensors is given none.
         """
         if isinstance(k, bool) or not isinstance(k, (int, np.integer)):
             raise SimulationError(f"detector sample index must be an integer, found {k!r}")
@@ -142,15 +162,21 @@ class FailureDetector(abc.ABC):
             self.reset()  # sample 0 starts a new run
         if k != self._next:
             raise SimulationError(f"detector expected sample {self._next}, found {k!r} (k = 0 starts a new run)")
-        z = np.concatenate([_vector(y, N_OUTPUTS, "y"), _vector(x1dot, N_AIRCRAFT_STATES, "x1dot")])
+        parts = [_vector(y, N_OUTPUTS, "y"), _vector(x1dot, N_AIRCRAFT_STATES, "x1dot")]
+        if self.surface_sensors:
+            if surfaces is None:
+                raise SimulationError("this detector reads the surface position sensors: give their 6 readings")
+            parts.append(_vector(surfaces, N_SURFACE_SENSORS, "surfaces"))
+        z = np.concatenate(parts)
         u = _vector(command, N_SURFACES, "command")
         evidence, candidate = self._step(int(k), z, u)
         self._next += 1
         new = False
         if self._detection is None and candidate is not None:
-            index, confidence = candidate
+            index, confidence = candidate[:2]
+            estimated = candidate[2] if len(candidate) > 2 else None
             self._detection = Detection(
-                failure=self.failures[index],
+                failure=self.failures[index] if estimated is None else estimated,
                 time_s=float(k) * self.period_s,
                 confidence=float(min(max(confidence, 0.0), 1.0)),
             )
@@ -168,8 +194,8 @@ class FailureDetector(abc.ABC):
         self._reset()
 
     @abc.abstractmethod
-    def _step(self, k: int, z: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, tuple[int, float] | None]:
-        """Evidence per hypothesis, and (failure index, confidence) if the rule to declare holds now."""
+    def _step(self, k: int, z: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, Candidate | None]:
+        """Evidence per hypothesis, and the :data:`Candidate` if the rule to declare holds now."""
 
     @abc.abstractmethod
     def _reset(self) -> None:

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from afti_fcs.core.data_files import config_dir, get_float, get_section, load_yaml
+from afti_fcs.core.data_files import as_float, config_dir, get_float, get_section, load_yaml
 from afti_fcs.core.detection.actuators import ActuatorModel
 from afti_fcs.core.detection.base import Detection, DetectionMethod, FailureDetector
 from afti_fcs.core.detection.glr import GLRDetector, GLRSettings
@@ -27,7 +27,7 @@ from afti_fcs.core.errors import ConfigError, UnknownNameError
 from afti_fcs.core.failures import FAILURE_MODES, FailureMode
 from afti_fcs.core.flight_conditions import FlightCondition, load_flight_condition
 from afti_fcs.core.indices import OutputVariant
-from afti_fcs.core.plant import SurfaceLimits
+from afti_fcs.core.plant import ActuatorOrder, SurfaceLimits
 from afti_fcs.core.simulation import SimulationResult
 from afti_fcs.core.turbulence import Severity
 
@@ -66,6 +66,22 @@ def as_method(value: DetectionMethod | str) -> DetectionMethod:
         ) from None
 
 
+def _actuator_order(value: ActuatorOrder | str) -> ActuatorOrder:
+    try:
+        return ActuatorOrder(value)
+    except ValueError:
+        raise UnknownNameError(
+            f"unknown actuator order {value!r}; expected one of {', '.join(o.value for o in ActuatorOrder)}"
+        ) from None
+
+
+def _get_losses(section, where: str) -> tuple[float, ...]:
+    value = section.get("partial_losses")
+    if not isinstance(value, list) or not value:
+        raise ConfigError(f"{where}: 'partial_losses' must be a non-empty list of numbers in (0, 1), found {value!r}")
+    return tuple(as_float(v, f"{where}: partial_losses") for v in value)
+
+
 def _get_int(section: dict, key: str, where: str) -> int:
     value = section.get(key)
     if isinstance(value, bool) or not isinstance(value, int):
@@ -93,6 +109,7 @@ def read_detection_config(path: Path) -> DetectionConfig:
                 isolation_margin=get_float(glr, "isolation_margin", f"{where}: glr"),
                 window_samples=_get_int(dict(glr), "window_samples", f"{where}: glr"),
                 kind_wait_samples=_get_int(dict(glr), "kind_wait_samples", f"{where}: glr"),
+                partial_losses=_get_losses(glr, f"{where}: glr"),
             ),
             source=Path(path),
         )
@@ -120,6 +137,8 @@ def make_detector(
     failures: Iterable[FailureMode] | None = None,
     limits: bool = False,
     settings: MMAESettings | GLRSettings | None = None,
+    surface_sensors: bool = False,
+    actuator_order: ActuatorOrder | str = ActuatorOrder.SECOND,
 ) -> FailureDetector:
     """A failure detector for one flight condition.
 
@@ -146,6 +165,13 @@ def make_detector(
         ``SimulationOptions.limits``): the actuator model then applies them.
     settings : MMAESettings or GLRSettings, optional
         Tuning of the chosen method; default from ``config/detection.yaml``.
+    surface_sensors : bool
+        Whether the aircraft has position sensors on its six surfaces and the detector
+        reads them (noise from ``sensor_noise``'s ``surfaces`` section); default False:
+        analytical redundancy alone, from the measurement and the commands.
+    actuator_order : ActuatorOrder or str
+        The actuator chains of the detector's model, as the plant's (Eq. 2-39 ``second``,
+        the default, or Eq. 2-38 ``fourth``).
 
     Raises
     ------
@@ -176,6 +202,7 @@ def make_detector(
         period_s=period_s,
         failures=candidates,
         stuck_walk_rad_per_sqrt_s=walk,
+        surface_sensors=surface_sensors,
     )
     actuators = ActuatorModel(
         fc,
@@ -183,6 +210,7 @@ def make_detector(
         period_s=period_s,
         computation_delay_s=computation_delay_s,
         limits=SurfaceLimits.from_table(fc) if limits else None,
+        actuator_order=_actuator_order(actuator_order),
     )
     if chosen is DetectionMethod.MMAE:
         return MMAEDetector(models, actuators, mmae)
@@ -198,7 +226,8 @@ def detect_run(
     ----------
     result : SimulationResult
         A run of :func:`~afti_fcs.core.simulation.simulate` (its ``y_measured``,
-        ``x1dot_measured`` and ``command``: what the flight computer had).
+        ``x1dot_measured`` and ``command``: what the flight computer had; and
+        ``surface_measured`` for a detector with surface sensors).
     detector : FailureDetector
         Built for the run's flight condition, period and computation delay.
     stop_at_detection : bool
@@ -223,10 +252,14 @@ def detect_run(
         period = float(result.t_s[1] - result.t_s[0])
         if not np.isclose(period, detector.period_s, rtol=1e-9, atol=0.0):
             raise ConfigError(f"the run is sampled every {period:g} s; the detector expects {detector.period_s:g} s")
+    surfaces = result.surface_measured
+    if detector.surface_sensors and surfaces is None:
+        raise ConfigError("the run has no surface sensor readings; the detector reads them")
     detector.reset()
     evidence = np.full((n, len(detector.hypotheses)), np.nan)
     for k in range(n):
-        step = detector.update(k, result.y_measured[k], result.x1dot_measured[k], result.command[k])
+        surface = None if surfaces is None else surfaces[k]
+        step = detector.update(k, result.y_measured[k], result.x1dot_measured[k], result.command[k], surface)
         evidence[k] = list(step.evidence.values())
         if stop_at_detection and step.detection is not None:
             break

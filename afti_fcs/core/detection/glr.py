@@ -4,7 +4,7 @@ Residuals
 ---------
 One Kalman filter on the healthy model (:mod:`.kalman`). On healthy data its
 innovations r[k] are white with covariance S[k]; the models are exact, so this holds
-to the sample (the normalised innovation squared averages 14).
+to the sample (the normalised innovation squared averages the number of measurements).
 
 Signatures
 ----------
@@ -22,7 +22,10 @@ and stuck (jammed at its deflection of the onset)::
     phi_x = Gamma_j delta_j[theta] - c_j[k],   phi_z = [D_j; B_j] (delta_j[theta] - delta_j[k])
 
 all known without surface sensors: the actuator model gives delta and c from the
-commands (:mod:`.actuators`). The fault's effect on the healthy filter's innovations,
+commands (:mod:`.actuators`). In general phi_z = (G_f - G_healthy) delta[k] + h_jam
+delta_j[theta], with the hypotheses' feedthroughs G and the stuck model's jam column
+h_jam of H; with surface sensors their rows add -delta_j[k] for a floating surface
+(it reads 0) and delta_j[theta] - delta_j[k] for a stuck one. The fault's effect on the healthy filter's innovations,
 the signature rho, follows the filter's error recursion::
 
     eps[k+1] = Phi (I - K H) eps[k] + phi_x[k] - Phi K phi_z[k],    rho[k] = H eps[k] + phi_z[k]
@@ -34,8 +37,15 @@ log-likelihood ratio of "f from theta" against healthy is::
 
     l(f, theta; k) = sum_{i <= k} rho' S^-1 r - 0.5 rho' S^-1 rho
 
-The magnitude is known (floating 1, partial 1 - e, stuck 1), so each is a simple
-likelihood ratio; the statistic of f is g_f = max(0, max_theta l). The detector
+The magnitude of floating (1) and stuck (1) failures is known, so each is a simple
+likelihood ratio. A partial failure's loss nu = 1 - e is not: its signature is nu
+times the unit one (rho_u, that of the floating surface), so l(nu) = nu a - nu^2 b / 2
+with a = sum rho_u' S^-1 r and b = sum rho_u' S^-1 rho_u, and the test takes the
+largest over a grid of losses (``partial_losses``), each a simple likelihood ratio
+again. At the declaration the loss is estimated, nu_hat = a / b (least squares, its
+std 1 / sqrt(b)), and the detection names the partial failure with effectiveness
+1 - nu_hat, which the redesign then uses. The statistic of f is
+g_f = max(0, max_theta l). The detector
 declares the f with the largest g_f once g_f >= ``threshold`` and g_f leads every other
 failure by ``isolation_margin`` (the log-likelihood ratio between the two failures).
 If the surface is isolated (the lead holds over every failure of another surface) but
@@ -53,7 +63,8 @@ statistic loses its best onset first rather than by the data.
 Why the threshold bounds false alarms: under healthy data exp(l(f, theta; k)) is a
 martingale in k (rho is known one sample ahead), so by Ville's inequality
 P(sup_k l >= h) <= e^-h for each (f, theta); a run of n samples has at most
-n_failures x n onsets, so P(false alarm per run) <= n_failures n e^-h
+n_tests x n onsets, with n_tests the floating and stuck failures plus each partial
+one once per grid loss, so P(false alarm per run) <= n_tests n e^-h
 (``config/detection.yaml`` gives the numbers).
 """
 
@@ -65,11 +76,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from afti_fcs.core.detection.actuators import ActuatorModel
-from afti_fcs.core.detection.base import DetectionMethod, FailureDetector
+from afti_fcs.core.detection.base import Candidate, DetectionMethod, FailureDetector
 from afti_fcs.core.detection.hypotheses import HEALTHY, HypothesisModel
 from afti_fcs.core.detection.kalman import FilterBank
 from afti_fcs.core.errors import ConfigError
-from afti_fcs.core.failures import FailureMode
+from afti_fcs.core.failures import FailureKind, FailureMode
+
+EFFECTIVENESS_RANGE = (0.01, 0.99)
+"""An estimated effectiveness is kept inside this range: a partial failure's is in (0, 1)."""
 
 
 @dataclass(frozen=True)
@@ -87,12 +101,15 @@ class GLRSettings:
     kind_wait_samples : int
         Samples (>= 0) to wait, once the surface is isolated, for its kinds to separate
         before declaring the leading kind anyway.
+    partial_losses : tuple[float, ...]
+        Losses of effectiveness nu = 1 - e, each in (0, 1), a partial failure is tested at.
     """
 
     threshold: float
     isolation_margin: float
     window_samples: int
     kind_wait_samples: int
+    partial_losses: tuple[float, ...] = (0.5,)
 
     def __post_init__(self) -> None:
         if not (np.isfinite(self.threshold) and self.threshold > 0.0):
@@ -107,6 +124,10 @@ class GLRSettings:
             raise ConfigError(f"glr kind_wait_samples must be an integer, found {self.kind_wait_samples!r}")
         if self.kind_wait_samples < 0:
             raise ConfigError(f"glr kind_wait_samples must be >= 0, found {self.kind_wait_samples!r}")
+        losses = tuple(self.partial_losses)
+        if not losses or not all(isinstance(v, (int, float)) and 0.0 < v < 1.0 for v in losses):
+            raise ConfigError(f"glr partial_losses must be a non-empty list of numbers in (0, 1), found {losses!r}")
+        object.__setattr__(self, "partial_losses", tuple(float(v) for v in losses))
 
 
 class GLRDetector(FailureDetector):
@@ -129,19 +150,31 @@ class GLRDetector(FailureDetector):
         failures: tuple[FailureMode, ...] = tuple(m.failure for m in models[1:] if m.failure is not None)
         if len(failures) != len(models) - 1 or not failures:
             raise ConfigError("the GLR detector needs at least one failure model, each carrying its failure")
-        super().__init__(DetectionMethod.GLR, tuple(m.name for m in models), failures, models[0].period_s)
+        super().__init__(
+            DetectionMethod.GLR,
+            tuple(m.name for m in models),
+            failures,
+            models[0].period_s,
+            surface_sensors=models[0].surface_sensors,
+        )
         self.settings = settings
         self.actuators = actuators
         healthy = models[0]
         self.filter = FilterBank([healthy])
         self._n1 = healthy.layout.aircraft.stop
         self._weight_change = np.stack([m.weights - healthy.weights for m in models[1:]])  # (F, 7)
+        self._feedthrough_change = np.stack([m.feedthrough - healthy.feedthrough for m in models[1:]])  # (F, m, 7)
         self._stuck = np.array([m.jammed for m in models[1:]])
+        self._partial = np.array([f.kind is FailureKind.PARTIAL for f in failures])
+        # a, b of a partial hypothesis (built at its nominal loss 1 - e) times these are the unit loss's
+        self._unit = np.where(self._partial, 1.0 / np.maximum(1.0 - np.array([f.effectiveness for f in failures]),
+                                                              1e-12), 1.0)  # fmt: skip
+        self._losses = np.array(settings.partial_losses)
         self._jam_surface = np.array([int(f.surface) for f in failures])
         gamma = np.stack([m.Phi[: self._n1, m.layout.jam] for m in models[1:]])  # (F, 8); zero unless stuck
         self._jam_state = np.zeros((len(failures), healthy.n_states))  # how a jammed deflection enters phi_x
         self._jam_state[:, : self._n1] = gamma
-        self._jam_output = healthy.surface_output[:, self._jam_surface].T * self._stuck[:, None]  # (F, 14)
+        self._jam_output = np.stack([m.H[:, m.layout.jam] for m in models[1:]])  # (F, m); zero unless stuck
         surfaces = np.array([f.surface for f in failures])
         self._same_surface = surfaces[:, None] == surfaces[None, :]
         self._reset()
@@ -156,8 +189,9 @@ class GLRDetector(FailureDetector):
         self._jam_value = np.zeros((F, W))  # delta_j[theta] of each stuck hypothesis and slot
         self._onset = np.full(W, -1)  # onset period theta of each slot; -1: empty
         self._surface_held = 0  # samples the leading surface has been isolated but not its kind
+        self._best_slot = np.zeros(F, dtype=int)
 
-    def _step(self, k: int, z: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, tuple[int, float] | None]:
+    def _step(self, k: int, z: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, Candidate | None]:
         flt = self.filter
         row = flt.row(k)
         H = flt.H[0]
@@ -169,12 +203,13 @@ class GLRDetector(FailureDetector):
         S_inv_r = S_inv @ r
         live = (self._onset >= 0) & (self._onset < k)  # faults that started in an earlier period
         # Measurement faults at k: the lost part of the surface's output, and a jam's frozen one.
-        lost_z = (self._weight_change * delta[None, :]) @ flt.surface_output[0].T  # (F, 14)
+        lost_z = self._feedthrough_change @ delta  # (F, m)
         phi_z = lost_z[:, None, :] + self._jam_value[:, :, None] * self._jam_output[:, None, :]
         rho = self._eps @ H.T + phi_z
         self._a += np.where(live, rho @ S_inv_r, 0.0)
         self._b += np.where(live, np.sum((rho @ S_inv) * rho, axis=-1), 0.0)
-        llr = np.where(live, self._a - 0.5 * self._b, -np.inf)
+        llr = np.where(live, self._llr(), -np.inf)
+        self._best_slot = np.argmax(llr, axis=1)
         g = np.maximum(llr.max(axis=1), 0.0)
         flt.correct(r[None, :], k)
         # State faults of period k, then the signature states at k + 1.
@@ -182,7 +217,7 @@ class GLRDetector(FailureDetector):
         lost_x[:, : self._n1] = self._weight_change @ c.T
         phi_x = lost_x[:, None, :] + self._jam_value[:, :, None] * self._jam_state[:, None, :]
         A_err = flt.Phi[0] @ (np.eye(H.shape[1]) - K @ H)
-        drive = flt.Phi[0] @ K  # (n, 14)
+        drive = flt.Phi[0] @ K  # (n, m)
         eps = self._eps @ A_err.T + phi_x - phi_z @ drive.T
         self._eps = np.where((self._onset >= 0)[None, :, None], eps, 0.0)
         # Above the threshold the onset is among the slots: keep them all until the failure is
@@ -199,8 +234,37 @@ class GLRDetector(FailureDetector):
         evidence = np.concatenate([[0.0], g])
         return evidence, self._decide(g)
 
-    def _decide(self, g: np.ndarray) -> tuple[int, float] | None:
-        """(failure, confidence) to declare now, or None (see the module docstring)."""
+    def _llr(self) -> np.ndarray:
+        """(F, W) log-likelihood ratio of every failure and onset slot; partial ones at their best grid loss."""
+        fixed = self._a - 0.5 * self._b
+        if not self._partial.any():
+            return fixed
+        a_u = self._a * self._unit[:, None]
+        b_u = self._b * (self._unit**2)[:, None]
+        nu = self._losses[:, None, None]
+        graded = (nu * a_u[None] - 0.5 * nu**2 * b_u[None]).max(axis=0)
+        return np.where(self._partial[:, None], graded, fixed)
+
+    def estimated_loss(self, index: int) -> float | None:
+        """Least-squares loss nu_hat = a / b of partial failure ``index`` at its best onset now, in [0, 1]."""
+        if not self._partial[index]:
+            return None
+        slot = int(self._best_slot[index])
+        b = self._b[index, slot] * self._unit[index] ** 2
+        if not b > 0.0:
+            return None
+        return float(np.clip(self._a[index, slot] * self._unit[index] / b, 0.0, 1.0))
+
+    def _declare(self, best: int, g: np.ndarray) -> tuple[int, float, FailureMode | None]:
+        """The declaration of failure ``best``: a partial one with its estimated effectiveness."""
+        loss = self.estimated_loss(best)
+        failure = None
+        if loss is not None:
+            failure = self.failures[best].with_effectiveness(float(np.clip(1.0 - loss, *EFFECTIVENESS_RANGE)))
+        return best, _posterior(g, best), failure
+
+    def _decide(self, g: np.ndarray) -> tuple[int, float, FailureMode | None] | None:
+        """(failure, confidence, failure as estimated) to declare now, or None (see the module docstring)."""
         best = int(np.argmax(g))
         if g[best] < self.settings.threshold:
             self._surface_held = 0
@@ -209,13 +273,13 @@ class GLRDetector(FailureDetector):
         lead[best] = np.inf
         margin = self.settings.isolation_margin
         if np.all(lead >= margin):
-            return best, _posterior(g, best)
+            return self._declare(best, g)
         if np.all((lead >= margin) | self._same_surface[best]):
             # The surface is isolated, its kinds are not (yet): look-alikes such as floating
             # and stuck near trim, whose difference the gust states absorb.
             self._surface_held += 1
             if self._surface_held > self.settings.kind_wait_samples:
-                return best, _posterior(g, best)
+                return self._declare(best, g)
         else:
             self._surface_held = 0
         return None

@@ -4,7 +4,7 @@ Each hypothesis is the sampled aircraft as one linear Gaussian state-space model
 controller's period T, driven by what the surfaces do (:mod:`.actuators`)::
 
     x[k+1] = Phi x[k] + sum_j w_j c_j[k] + w[k],                cov w = Q
-    z[k]   = H x[k] + sum_j w_j [D_j; B_j] delta_j[k] + v[k],   cov v = R
+    z[k]   = H x[k] + G delta[k] + v[k],                        cov v = R
 
 State
 -----
@@ -17,22 +17,26 @@ jammed surface (used by the stuck hypotheses only, inert in the others).
 
 Surfaces
 --------
-The deflections are not measured and not estimated: the actuators are driven only by
-the commands, so the detector's actuator model knows delta_j[k] and each surface's
-contribution c_j[k] to the next aircraft state (:class:`~.actuators.ActuatorModel`).
-A hypothesis says which contributions act, by the weights w_j: 1 healthy, 0 for a
-floating surface, its effectiveness for a partial one, 0 for a jammed one, whose
-frozen deflection is then the jam state: a constant decoupled from the command,
-entering through Gamma_j = int_0^T e^{A s} ds B_j and the measurement column
-[D_j; B_j], with a small random walk (``stuck_walk_rad_per_sqrt_s``) that lets a
-steady-state filter keep settling it.
+The deflections are not estimated: the actuators are driven only by the commands, so
+the detector's actuator model knows delta_j[k] and each surface's contribution c_j[k]
+to the next aircraft state (:class:`~.actuators.ActuatorModel`). A hypothesis says
+which contributions act, by the weights w_j: 1 healthy, 0 for a floating surface, its
+effectiveness for a partial one, 0 for a jammed one, whose frozen deflection is then
+the jam state: a constant decoupled from the command, entering through
+Gamma_j = int_0^T e^{A s} ds B_j and the measurement column [D_j; B_j], with a small
+random walk (``stuck_walk_rad_per_sqrt_s``) that lets a steady-state filter keep
+settling it.
 
 Measurement
 -----------
 z = (y (6), x1_dot (8)) in the thesis' units: y = C x_ac + D delta + D_g g and
-x1_dot = A x_ac + B delta + E g (:meth:`AircraftPlant.measure`), with R the diagonal of
-the sensor profile's variances (:func:`~afti_fcs.core.sensors.load_sensor_noise`), each
-std floored at :data:`STD_FLOOR`.
+x1_dot = A x_ac + B delta + E g (:meth:`AircraftPlant.measure`), so the feedthrough G
+of the deflections is [D; B] diag(w). With surface position sensors (``surface_sensors``)
+z also holds the six surfaces' positions (rad,
+:meth:`~afti_fcs.core.plant.AircraftPlant.sensed_surfaces`): under a hypothesis a surface
+reads its deflection from the actuator model (healthy, partial), 0 (floating: its trim)
+or the jam state (stuck). R is the diagonal of the sensor profile's variances
+(:func:`~afti_fcs.core.sensors.load_sensor_noise`), each std floored at :data:`STD_FLOOR`.
 """
 
 from __future__ import annotations
@@ -48,19 +52,21 @@ from afti_fcs.core.flight_conditions import FlightCondition
 from afti_fcs.core.indices import N_AIRCRAFT_STATES, N_OUTPUTS, N_SURFACES, OutputVariant
 from afti_fcs.core.plant import AircraftPlant
 from afti_fcs.core.porter import zoh
-from afti_fcs.core.sensors import load_sensor_noise
+from afti_fcs.core.sensors import N_SURFACE_SENSORS, load_sensor_noise
 from afti_fcs.core.turbulence import N_GUSTS, Severity, discrete_shaping_filter, dryden_parameters
 
 HEALTHY = "healthy"
 """Name of the no-failure hypothesis (the others carry their :class:`FailureMode` name)."""
 
 N_MEASUREMENTS = N_OUTPUTS + N_AIRCRAFT_STATES
-"""z = (y, x1_dot): 6 + 8."""
+"""z = (y, x1_dot): 6 + 8, without surface position sensors."""
 
 Y_ROWS = slice(0, N_OUTPUTS)
 """Rows of z holding y."""
 X1DOT_ROWS = slice(N_OUTPUTS, N_MEASUREMENTS)
 """Rows of z holding x1_dot."""
+SURFACE_ROWS = slice(N_MEASUREMENTS, N_MEASUREMENTS + N_SURFACE_SENSORS)
+"""Rows of z holding the six surface positions, with surface sensors."""
 
 STD_FLOOR = 1e-6
 """Smallest measurement std used in R (thesis units): keeps R invertible for a perfect channel."""
@@ -101,15 +107,17 @@ class HypothesisModel:
     Phi : numpy.ndarray
         (n, n) transition over one period T.
     H : numpy.ndarray
-        (14, n) measurement matrix of z = (y, x1_dot).
+        (m, n) measurement matrix of z = (y, x1_dot[, surface positions]): m = 14, or 20
+        with surface sensors.
     weights : numpy.ndarray
         (7,) how much of each surface's contribution acts (1 healthy, 0 floating or jammed).
-    surface_output : numpy.ndarray
-        (14, 7) [D; B]: what a unit deflection of each working surface adds to z.
+    feedthrough : numpy.ndarray
+        (m, 7) G: what a unit deflection of each surface, as the actuator model gives
+        it, adds to z under this hypothesis.
     Q : numpy.ndarray
         (n, n) covariance of the process noise over one period.
     R : numpy.ndarray
-        (14, 14) measurement-noise covariance (diagonal).
+        (m, m) measurement-noise covariance (diagonal).
     P0 : numpy.ndarray
         (n, n) covariance of the state at k = 0: the aircraft at trim exactly, the gusts
         from their stationary covariance (as :class:`~afti_fcs.core.turbulence.DrydenTurbulence`
@@ -125,7 +133,7 @@ class HypothesisModel:
     Phi: np.ndarray
     H: np.ndarray
     weights: np.ndarray
-    surface_output: np.ndarray
+    feedthrough: np.ndarray
     Q: np.ndarray
     R: np.ndarray
     P0: np.ndarray
@@ -138,13 +146,25 @@ class HypothesisModel:
         return self.layout.n_states
 
     @property
+    def n_measurements(self) -> int:
+        """Length of z: 14, or 20 with surface sensors."""
+        return self.H.shape[0]
+
+    @property
+    def surface_sensors(self) -> bool:
+        """Whether z holds the surface positions."""
+        return self.n_measurements > N_MEASUREMENTS
+
+    @property
     def jammed(self) -> bool:
         """Whether this hypothesis uses the jam state (a stuck surface)."""
         return self.failure is not None and self.failure.kind is FailureKind.STUCK
 
 
-def measurement_noise(sensor_noise: str | None, *, floor: float = STD_FLOOR) -> np.ndarray:
-    """Diagonal R (14 x 14) of the sensor profile ``sensor_noise`` (None: perfect sensors, the floor).
+def measurement_noise(
+    sensor_noise: str | None, *, surface_sensors: bool = False, floor: float = STD_FLOOR
+) -> np.ndarray:
+    """Diagonal R (14 x 14; 20 x 20 with ``surface_sensors``) of ``sensor_noise`` (None: perfect, the floor).
 
     A quantisation step q adds its uniform error's variance q^2 / 12 (as white noise).
 
@@ -153,16 +173,19 @@ def measurement_noise(sensor_noise: str | None, *, floor: float = STD_FLOOR) -> 
     ConfigError
         The profile has biases (the filters assume zero-mean noise).
     """
+    m = N_MEASUREMENTS + (N_SURFACE_SENSORS if surface_sensors else 0)
     if sensor_noise is None:
-        std = np.zeros(N_MEASUREMENTS)
+        std = np.zeros(m)
     else:
         noise = load_sensor_noise(sensor_noise)
-        if np.any(noise.bias_y != 0.0) or np.any(noise.bias_x1dot != 0.0):
+        biases = (noise.bias_y, noise.bias_x1dot, *((noise.bias_surface,) if surface_sensors else ()))
+        if any(np.any(b != 0.0) for b in biases):
             raise ConfigError(
                 f"sensor-noise profile '{sensor_noise}' has biases; the detector's filters assume zero-mean noise"
             )
-        std = np.concatenate([noise.std_y, noise.std_x1dot])
-        std = np.sqrt(std**2 + np.concatenate([noise.quantum_y, noise.quantum_x1dot]) ** 2 / 12.0)
+        std = np.concatenate([noise.std_y, noise.std_x1dot, noise.std_surface])[:m]
+        quantum = np.concatenate([noise.quantum_y, noise.quantum_x1dot, noise.quantum_surface])[:m]
+        std = np.sqrt(std**2 + quantum**2 / 12.0)
     return np.diag(np.maximum(std, floor) ** 2)
 
 
@@ -197,6 +220,7 @@ def _model(
     phi_g, qd_g, c_g, p_g = gust
     n_g = phi_g.shape[0]
     n = n1 + n_g + 1
+    m = R.shape[0]
     layout = StateLayout(n_states=n, aircraft=slice(0, n1), gust=slice(n1, n1 + n_g), jam=n - 1)
     ac = plant.aircraft
     phi_a, psi_g = zoh(ac.A, plant.gust_matrix[:n1], period_s)
@@ -205,12 +229,17 @@ def _model(
     Phi[:n1, :n1] = phi_a
     Phi[:n1, layout.gust] = psi_g @ c_g  # the gust g[k] = C_g x_g[k] is held over the period
     Phi[layout.gust, layout.gust] = phi_g
-    H = np.zeros((N_MEASUREMENTS, n))
+    H = np.zeros((m, n))
     H[Y_ROWS, :n1] = ac.C
     H[X1DOT_ROWS, :n1] = ac.A
     H[Y_ROWS, layout.gust] = plant.gust_output_matrix @ c_g
     H[X1DOT_ROWS, layout.gust] = plant.gust_matrix[:n1] @ c_g
-    surface_output = np.vstack([ac.D, ac.B])
+    surface_output = np.zeros((m, N_SURFACES))  # what each deflection adds to z, surface working
+    surface_output[Y_ROWS] = ac.D
+    surface_output[X1DOT_ROWS] = ac.B
+    sensed = np.ones(N_SURFACES)  # 1: its sensor reads the actuator model's deflection
+    if m > N_MEASUREMENTS:
+        surface_output[SURFACE_ROWS, :N_SURFACE_SENSORS] = np.eye(N_SURFACE_SENSORS)
     for i in _dead_ends(ac.A, H):
         Phi[i, :] = 0.0  # influences nothing measured: not estimated (its covariance would grow unbounded)
     weights = np.ones(N_SURFACES)
@@ -221,12 +250,16 @@ def _model(
     if failure is not None:
         j = int(failure.surface)
         weights[j] = failure.effectiveness if failure.kind is FailureKind.PARTIAL else 0.0
+        sensed[j] = 1.0 if failure.kind is FailureKind.PARTIAL else 0.0  # floating reads 0, stuck its jam
         if failure.kind is FailureKind.STUCK:
             Phi[:n1, layout.jam] = gamma[:, j]
             Phi[layout.jam, layout.jam] = 1.0
             H[:, layout.jam] = surface_output[:, j]
             Q[layout.jam, layout.jam] = stuck_walk_rad_per_sqrt_s**2 * period_s
-    for mat in (Phi, H, Q, P0, weights, surface_output):
+    feedthrough = surface_output * weights[None, :]
+    if m > N_MEASUREMENTS:
+        feedthrough[SURFACE_ROWS] = surface_output[SURFACE_ROWS] * sensed[None, :]
+    for mat in (Phi, H, Q, P0, weights, feedthrough):
         mat.setflags(write=False)
     return HypothesisModel(
         name=HEALTHY if failure is None else failure.name,
@@ -234,7 +267,7 @@ def _model(
         Phi=Phi,
         H=H,
         weights=weights,
-        surface_output=surface_output,
+        feedthrough=feedthrough,
         Q=Q,
         R=R,
         P0=P0,
@@ -252,6 +285,7 @@ def build_models(
     period_s: float = 0.02,
     failures: Iterable[FailureMode] | None = None,
     stuck_walk_rad_per_sqrt_s: float = 1e-3,
+    surface_sensors: bool = False,
 ) -> tuple[HypothesisModel, ...]:
     """The healthy model first, then one per failure in ``failures``.
 
@@ -271,6 +305,9 @@ def build_models(
         The failure hypotheses; default every mode of :data:`~afti_fcs.core.failures.FAILURE_MODES`.
     stuck_walk_rad_per_sqrt_s : float
         Random-walk intensity (rad/sqrt(s)) of a jammed deflection's state.
+    surface_sensors : bool
+        Whether the measurement includes the six surface positions (their noise from the
+        profile's ``surfaces`` section).
 
     Raises
     ------
@@ -286,7 +323,7 @@ def build_models(
     if len(set(names)) != len(names) or HEALTHY in names:
         raise ConfigError(f"failure hypotheses must have distinct names other than '{HEALTHY}', found {names}")
     plant = AircraftPlant(fc, variant=variant)  # the healthy aircraft: a failure changes only the weights
-    R = measurement_noise(sensor_noise)
+    R = measurement_noise(sensor_noise, surface_sensors=surface_sensors)
     R.setflags(write=False)
     common = {
         "plant": plant,

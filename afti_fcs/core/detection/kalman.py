@@ -5,14 +5,14 @@ runs on a precomputed gain schedule: the Riccati recursion from the known initia
 covariance for the first samples (the gust states start from their stationary
 covariance, far wider than the steady-state error), then the steady-state gain of the
 discrete algebraic Riccati equation. On healthy data the healthy filter's normalised
-innovation squared averages 14 (the 14 measurements) from the second sample on, which
+innovation squared averages m (14 measurements, 20 with surface sensors) from the second sample on, which
 is what makes its innovations usable as white residuals.
 
 Filter form (predictor-corrector, one step per sample k), with the surfaces' known
 deflections delta[k] and contributions c[k] (:mod:`.actuators`) weighted by the
 hypothesis (:mod:`.hypotheses`)::
 
-    r[k]     = z[k] - H x[k|k-1] - [D; B] (w * delta[k])      innovation, cov S[k]
+    r[k]     = z[k] - H x[k|k-1] - G delta[k]                  innovation, cov S[k]
     x[k|k]   = x[k|k-1] + K[k] r[k]
     x[k+1|k] = Phi x[k|k] + c[k] w                             (aircraft rows)
 """
@@ -42,9 +42,9 @@ class GainSchedule:
     Attributes
     ----------
     K : numpy.ndarray
-        (N + 1, n, 14) gains.
+        (N + 1, n, m) gains (m measurements).
     S_inv : numpy.ndarray
-        (N + 1, 14, 14) inverse innovation covariances.
+        (N + 1, m, m) inverse innovation covariances.
     log_det_S : numpy.ndarray
         (N + 1,) log-determinants of S (thesis units).
     """
@@ -144,8 +144,11 @@ class FilterBank:
             raise DesignError("a filter bank needs at least one hypothesis")
         n = models[0].n_states
         for m in models:
-            if m.n_states != n:
-                raise DesignError(f"hypothesis '{m.name}' has {m.n_states} states; expected {n} as '{models[0].name}'")
+            if m.n_states != n or m.n_measurements != models[0].n_measurements:
+                raise DesignError(
+                    f"hypothesis '{m.name}' has {m.n_states} states and {m.n_measurements} measurements; "
+                    f"expected those of '{models[0].name}'"
+                )
         self.models = tuple(models)
         self.names = tuple(m.name for m in models)
         schedules = [gain_schedule(m, transient_samples=transient_samples) for m in models]
@@ -153,8 +156,8 @@ class FilterBank:
         self.Phi = np.stack([m.Phi for m in models])
         self.H = np.stack([m.H for m in models])
         self.weights = np.stack([m.weights for m in models])  # (h, 7)
-        self.surface_output = np.stack([m.surface_output for m in models])  # (h, 14, 7)
-        self.K = np.stack([s.K for s in schedules])  # (h, N + 1, n, 14)
+        self.feedthrough = np.stack([m.feedthrough for m in models])  # (h, m, 7)
+        self.K = np.stack([s.K for s in schedules])  # (h, N + 1, n, m)
         self.S_inv = np.stack([s.S_inv for s in schedules])
         self.log_det_S = np.stack([s.log_det_S for s in schedules])
         self._last = self.K.shape[1] - 1
@@ -166,9 +169,8 @@ class FilterBank:
         return min(k, self._last)
 
     def innovations(self, z: np.ndarray, deflection: np.ndarray) -> np.ndarray:
-        """(h, 14): r = z - H x[k|k-1] - [D; B] (w * delta) of every filter; ``deflection`` (7,) at sample k."""
-        surfaces = np.einsum("hmj,hj->hm", self.surface_output, self.weights * deflection[None, :])
-        return z[None, :] - np.einsum("hmn,hn->hm", self.H, self.x) - surfaces
+        """(h, m): r = z - H x[k|k-1] - G delta of every filter; ``deflection`` (7,) at sample k."""
+        return z[None, :] - np.einsum("hmn,hn->hm", self.H, self.x) - self.feedthrough @ deflection
 
     def log_likelihoods(self, r: np.ndarray, k: int) -> np.ndarray:
         """(h,): log N(r; 0, S) of every filter's innovation, without the common -7 log(2 pi)."""

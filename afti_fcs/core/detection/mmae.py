@@ -41,7 +41,7 @@ import numpy as np
 import scipy.special
 
 from afti_fcs.core.detection.actuators import ActuatorModel
-from afti_fcs.core.detection.base import DetectionMethod, FailureDetector
+from afti_fcs.core.detection.base import Candidate, DetectionMethod, FailureDetector
 from afti_fcs.core.detection.hypotheses import HEALTHY, HypothesisModel
 from afti_fcs.core.detection.kalman import FilterBank
 from afti_fcs.core.errors import ConfigError
@@ -105,7 +105,13 @@ class MMAEDetector(FailureDetector):
             raise ConfigError(
                 f"mmae probability_floor {settings.probability_floor:g} is too high for {len(models)} hypotheses"
             )
-        super().__init__(DetectionMethod.MMAE, tuple(m.name for m in models), failures, models[0].period_s)
+        super().__init__(
+            DetectionMethod.MMAE,
+            tuple(m.name for m in models),
+            failures,
+            models[0].period_s,
+            surface_sensors=models[0].surface_sensors,
+        )
         self.settings = settings
         self.bank = FilterBank(models)
         self.actuators = actuators
@@ -131,7 +137,7 @@ class MMAEDetector(FailureDetector):
         """Current probability of every hypothesis, healthy first."""
         return np.exp(self._log_p)
 
-    def _step(self, k: int, z: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, tuple[int, float] | None]:
+    def _step(self, k: int, z: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, Candidate | None]:
         bank = self.bank
         surfaces = self.actuators.step(u)
         r = bank.innovations(z, surfaces.deflection)

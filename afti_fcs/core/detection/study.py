@@ -13,10 +13,16 @@ What the defaults are and why:
   quiet in them is quiet in 99.9 % of flight;
 - failure instants 0.5 s and 1.5 s into the maneuver (the surfaces are on
   their way and away from trim), and 2.5 s in the full study;
+- a partial failure leaves 25 %, 50 % or 75 % effectiveness (the instants in
+  turn, :data:`PARTIAL_EFFECTIVENESSES`): the detector must find how much, not
+  only that (its estimate is in each outcome);
 - no surface limits in the plant nor in the detector's actuator model (the
   thesis cases fly without them; ``make_detector(limits=True)`` models them);
 - a false alarm is a detection in a healthy run, or one before the failure
-  in a failed run; a miss, a failed run with no detection by its end.
+  in a failed run; a miss, a failed run with no detection by its end;
+- no surface position sensors (analytical redundancy alone, as the issue asks
+  first); ``surface_sensors=True`` flies the same runs with the detector reading
+  the six surface positions too, to measure what they gain.
 """
 
 from __future__ import annotations
@@ -40,8 +46,16 @@ from afti_fcs.core.simulation import SimulationOptions
 
 TURBULENCE = "moderate"
 SENSOR_NOISE = "default"
-QUICK_FAILURES = ("right_tail_floating", "right_tail_stuck", "left_flaperon_floating", "rudder_stuck")
-"""The quick study's failures: the thesis' one, its stuck twin, a flaperon and the rudder."""
+QUICK_FAILURES = (
+    "right_tail_floating",
+    "right_tail_stuck",
+    "left_flaperon_floating",
+    "rudder_stuck",
+    "left_flaperon_partial",
+)
+"""The quick study's failures: the thesis' one, its stuck twin, a flaperon, the rudder, a partial flaperon."""
+PARTIAL_EFFECTIVENESSES = (0.25, 0.5, 0.75)
+"""Effectiveness left by a partial failure, taken in turn at the study's instants (a choice: the range's quarters)."""
 QUICK_INSTANTS_S = (0.5, 1.5)
 FULL_INSTANTS_S = (0.5, 1.5, 2.5)
 QUICK_HEALTHY_SEEDS = 4  # x 28 cases = 112 healthy runs (the issue asks for >= 100)
@@ -57,6 +71,8 @@ class StudyRun:
     failure: str | None
     failure_time_s: float | None
     seed: int
+    effectiveness: float | None = None
+    """The effectiveness a partial failure leaves (None for the other kinds)."""
 
 
 @dataclass(frozen=True)
@@ -68,6 +84,8 @@ class StudyOutcome:
     detected: str | None
     detection_time_s: float | None
     confidence: float | None
+    estimated_effectiveness: float | None = None
+    """The effectiveness the detector named with a partial failure (None otherwise)."""
 
     @property
     def false_alarm(self) -> bool:
@@ -85,6 +103,13 @@ class StudyOutcome:
     def isolated(self) -> bool:
         """Detected after the failure as the right surface and kind."""
         return self.run.failure is not None and not self.false_alarm and self.detected == self.run.failure
+
+    @property
+    def effectiveness_error(self) -> float | None:
+        """|estimated - true| effectiveness of an isolated partial failure."""
+        if not self.isolated or self.run.effectiveness is None or self.estimated_effectiveness is None:
+            return None
+        return abs(self.estimated_effectiveness - self.run.effectiveness)
 
     @property
     def latency_s(self) -> float | None:
@@ -114,22 +139,30 @@ def study_runs(*, quick: bool, flight_conditions: Sequence[str] = FLIGHT_CONDITI
     seed = 10_000  # failed runs' seeds: apart from the healthy ones
     for fc, m in cases:
         for f in study_failures(quick):
-            for t in instants:
-                runs.append(StudyRun(fc, m, f, t, seed))
+            partial = FAILURE_MODES[f].kind is FailureKind.PARTIAL
+            for i, t in enumerate(instants):
+                effectiveness = PARTIAL_EFFECTIVENESSES[i % len(PARTIAL_EFFECTIVENESSES)] if partial else None
+                runs.append(StudyRun(fc, m, f, t, seed, effectiveness))
                 seed += 1
     return runs
 
 
 @cache
-def _detector(method: str, flight_condition: str, variant: OutputVariant):
+def _detector(method: str, flight_condition: str, variant: OutputVariant, surface_sensors: bool):
     """One detector per method and flight condition in each process, reset for every run (building one takes ~0.4 s)."""
     return make_detector(
-        method, flight_condition, variant=variant, sensor_noise=SENSOR_NOISE, turbulence=TURBULENCE, limits=False
+        method,
+        flight_condition,
+        variant=variant,
+        sensor_noise=SENSOR_NOISE,
+        turbulence=TURBULENCE,
+        limits=False,
+        surface_sensors=surface_sensors,
     )
 
 
-def fly(run: StudyRun, *, method: str) -> StudyOutcome:
-    """Fly one scenario with the detector ``method`` in the loop."""
+def fly(run: StudyRun, *, method: str, surface_sensors: bool = False) -> StudyOutcome:
+    """Fly one scenario with the detector ``method`` in the loop (reading the surface sensors if asked)."""
     case = load_case(run.flight_condition, run.maneuver, ModelKind.HEALTHY)
     mode = failure_mode(run.failure) if run.failure is not None else None
     options = SimulationOptions(
@@ -137,10 +170,11 @@ def fly(run: StudyRun, *, method: str) -> StudyOutcome:
         failure_time_s=run.failure_time_s,
         failed_surface=mode.surface if mode else Surface.RIGHT_TAIL,
         failure_kind=mode.kind if mode else FailureKind.FLOATING,
+        failure_effectiveness=run.effectiveness,
         disturbances=Disturbances(seed=run.seed, turbulence=TURBULENCE, sensor_noise=SENSOR_NOISE),
     )
     variant = OutputVariant.ROLL if run.maneuver == "roll" else OutputVariant.STANDARD
-    detector = _detector(method, run.flight_condition, variant)
+    detector = _detector(method, run.flight_condition, variant, surface_sensors)
     detector.reset()
     result = simulate_case(case, options, detector=detector)
     detection = result.info["detection"]
@@ -150,11 +184,18 @@ def fly(run: StudyRun, *, method: str) -> StudyOutcome:
         detected=None if detection is None else detection.failure.name,
         detection_time_s=None if detection is None else float(detection.time_s),
         confidence=None if detection is None else float(detection.confidence),
+        estimated_effectiveness=(
+            float(detection.failure.effectiveness)
+            if detection is not None and detection.failure.kind is FailureKind.PARTIAL
+            else None
+        ),
     )
 
 
-def _fly_all(runs: Sequence[StudyRun], method: str, workers: int, progress) -> list[StudyOutcome]:
-    flown = partial(fly, method=method)
+def _fly_all(
+    runs: Sequence[StudyRun], method: str, workers: int, progress, surface_sensors: bool
+) -> list[StudyOutcome]:
+    flown = partial(fly, method=method, surface_sensors=surface_sensors)
     if workers > 1:
         os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # one BLAS thread per worker: the cores are the workers
     with ProcessPoolExecutor(max_workers=workers) if workers > 1 else nullcontext() as pool:
@@ -170,7 +211,7 @@ def _percentile(values: Sequence[float], q: float) -> float | None:
     return float(np.percentile(values, q)) if values else None
 
 
-def summarize(outcomes: Iterable[StudyOutcome], *, method: str) -> dict[str, object]:
+def summarize(outcomes: Iterable[StudyOutcome], *, method: str, surface_sensors: bool = False) -> dict[str, object]:
     """The study's JSON: totals, latency percentiles, the thesis failure's latencies and per-case rows."""
     outcomes = list(outcomes)
     failed = [o for o in outcomes if o.run.failure is not None]
@@ -178,6 +219,7 @@ def summarize(outcomes: Iterable[StudyOutcome], *, method: str) -> dict[str, obj
     detected = [o for o in failed if o.latency_s is not None]
     latencies = [o.latency_s for o in detected]
     thesis = [o.latency_s for o in detected if o.run.failure == "right_tail_floating"]
+    effectiveness_errors = [o.effectiveness_error for o in outcomes if o.effectiveness_error is not None]
     rows = []
     for fc in dict.fromkeys(o.run.flight_condition for o in outcomes):
         for m in dict.fromkeys(o.run.maneuver for o in outcomes):
@@ -199,6 +241,7 @@ def summarize(outcomes: Iterable[StudyOutcome], *, method: str) -> dict[str, obj
         "method": method,
         "turbulence": TURBULENCE,
         "sensor_noise": SENSOR_NOISE,
+        "surface_sensors": surface_sensors,
         "runs_failed": len(failed),
         "runs_healthy": len(healthy),
         "healthy_flight_s": round(sum(o.flight_s for o in healthy), 3),
@@ -208,6 +251,8 @@ def summarize(outcomes: Iterable[StudyOutcome], *, method: str) -> dict[str, obj
         "detection_latency_p50_s": _percentile(latencies, 50),
         "detection_latency_p95_s": _percentile(latencies, 95),
         "detection_latency_max_s": max(latencies) if latencies else None,
+        "partial_effectiveness_error_p50": _percentile(effectiveness_errors, 50),
+        "partial_effectiveness_error_max": max(effectiveness_errors) if effectiveness_errors else None,
         "right_tail_floating": {
             "runs": sum(o.run.failure == "right_tail_floating" for o in failed),
             "detected": len(thesis),
@@ -226,19 +271,22 @@ def fdi_study(
     flight_conditions: Sequence[str] = FLIGHT_CONDITIONS,
     workers: int | None = None,
     progress=None,
+    surface_sensors: bool = False,
 ) -> tuple[dict[str, object], list[StudyOutcome]]:
     """Fly the study (:func:`study_runs`) with ``method``; return the summary and every outcome.
 
-    ``workers`` processes (default: one per core); ``progress(done, total)`` after each run.
+    ``workers`` processes (default: one per core); ``progress(done, total)`` after each run;
+    ``surface_sensors``: the detector reads the six surface positions too.
     """
     runs = study_runs(quick=quick, flight_conditions=flight_conditions)
     workers = (os.cpu_count() or 1) if workers is None else workers
-    outcomes = _fly_all(runs, method, workers, progress)
-    return summarize(outcomes, method=method), outcomes
+    outcomes = _fly_all(runs, method, workers, progress, surface_sensors)
+    return summarize(outcomes, method=method, surface_sensors=surface_sensors), outcomes
 
 
 def outcome_dict(o: StudyOutcome) -> dict[str, object]:
     """One outcome as JSON-ready values (its scenario flattened in)."""
     return {**asdict(o.run), "flight_s": o.flight_s, "detected": o.detected,
-            "detection_time_s": o.detection_time_s, "confidence": o.confidence, "false_alarm": o.false_alarm,
+            "detection_time_s": o.detection_time_s, "confidence": o.confidence,
+            "estimated_effectiveness": o.estimated_effectiveness, "false_alarm": o.false_alarm,
             "missed": o.missed, "isolated": o.isolated, "latency_s": o.latency_s}  # fmt: skip

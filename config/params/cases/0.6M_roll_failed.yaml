@@ -14,6 +14,7 @@
     maneuver: roll
     initial_model: failed
     failure_type: right_tail_floating
+    failure_effectiveness: 0.5
     cpu_wakeup_latency_us: -1
     duration_s: 7.6
     limits: false
@@ -33,6 +34,7 @@
     turbulence: none
     sensor_noise: none
     disturbance_seed: 0
+    surface_sensors: false
 /**/controller_node:
   ros__parameters:
     use_sim_time: true
@@ -44,6 +46,7 @@
     maneuver: roll
     initial_model: failed
     failure_type: right_tail_floating
+    failure_effectiveness: 0.5
     reconfigure: true
     reconfigure_on: injector
     detection_delay_s: 0.0
@@ -86,5 +89,6 @@
     sampling_time_s: 0.02
     realtime_priority: 0
     failure_type: right_tail_floating
+    failure_effectiveness: 0.5
     failure_time_s: -1.0
     lockstep_lead_samples: 50

@@ -14,6 +14,7 @@
     maneuver: g_command
     initial_model: healthy
     failure_type: right_tail_floating
+    failure_effectiveness: 0.5
     cpu_wakeup_latency_us: -1
     duration_s: 6.0
     limits: true
@@ -33,6 +34,7 @@
     turbulence: moderate
     sensor_noise: default
     disturbance_seed: 1
+    surface_sensors: false
 /**/controller_node:
   ros__parameters:
     use_sim_time: true
@@ -44,6 +46,7 @@
     maneuver: g_command
     initial_model: healthy
     failure_type: right_tail_floating
+    failure_effectiveness: 0.5
     reconfigure: true
     reconfigure_on: detector
     detection_delay_s: 0.1
@@ -86,6 +89,7 @@
     sampling_time_s: 0.02
     realtime_priority: 0
     failure_type: right_tail_floating
+    failure_effectiveness: 0.5
     failure_time_s: 2.0
     lockstep_lead_samples: 50
 /**/fdi_node:
@@ -101,4 +105,6 @@
     sensor_noise: default
     turbulence: moderate
     limits: true
+    actuator_order: second
     computation_delay_s: 0.0
+    surface_sensors: false

@@ -19,6 +19,7 @@
     maneuver: g_command
     initial_model: healthy
     failure_type: right_tail_floating
+    failure_effectiveness: 0.5
     cpu_wakeup_latency_us: 0
     duration_s: 6.0
     limits: true
@@ -38,6 +39,7 @@
     turbulence: none
     sensor_noise: none
     disturbance_seed: 0
+    surface_sensors: false
 /**/controller_node:
   ros__parameters:
     use_sim_time: false
@@ -49,6 +51,7 @@
     maneuver: g_command
     initial_model: healthy
     failure_type: right_tail_floating
+    failure_effectiveness: 0.5
     reconfigure: true
     reconfigure_on: injector
     detection_delay_s: 0.1
@@ -91,5 +94,6 @@
     sampling_time_s: 0.02
     realtime_priority: 0
     failure_type: right_tail_floating
+    failure_effectiveness: 0.5
     failure_time_s: 2.0
     lockstep_lead_samples: 50
