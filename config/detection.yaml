@@ -25,8 +25,9 @@ default_method: glr
 glr:
   # h: log-likelihood ratio against healthy to declare. Under healthy data exp(statistic) of one
   # (failure, onset) is a martingale, so P(it ever reaches h) <= e^-h (Ville); a run of n samples tests
-  # at most 20 failures x n onsets: P(false alarm per run) <= 20 n e^-h = 1.4e-7 for a 10 s run
-  # (n = 500) at h = 25, 5e-5 per flight hour (n = 180,000). The bound is loose (the tests are
+  # at most 41 tests x n onsets (the 20 failures, a partial one once per grid loss: partial_losses
+  # below): P(false alarm per run) <= 41 n e^-h = 2.8e-7 for a 10 s run (n = 500) at h = 25, 1.0e-4
+  # per flight hour (n = 180,000). The bound is loose (the tests are
   # correlated): the healthy maximum over a whole run has median 4.4, p95 6.8, max 8.7 in 350 runs at
   # 0.9M (0.3M..1.6M alike), a tail ~ 40 e^-x, i.e. ~1e-9 per run at 25. The margin of ~16 over the
   # worst healthy run is kept for what the exact-model bound does not cover (model error). Cost: a
@@ -34,7 +35,8 @@ glr:
   # 0.12 deg for the right tail at 0.9M (0.45 deg at 0.3M, 0.46 at 0.6M, 0.07 at 1.6M).
   threshold: 25.0
   # Lead of the declared failure over every other: their own log-likelihood ratio, so a wrong
-  # isolation at the declaration has probability <= e^-7 ~ 1e-3 per competitor (Ville again).
+  # isolation at the declaration has probability <= e^-7 ~ 1e-3 per competitor test (Ville again; a
+  # partial competitor is one test per grid loss).
   isolation_margin: 7.0
   # Onsets tested: the last 50 periods (1 s). A floating surface at trim shows nothing until it is
   # commanded away; the onset that matters is then the latest one before it moves, within the window.
@@ -52,8 +54,9 @@ glr:
   # its own statistic is negative, and at 0.9M g-command a tail was taken for a flaperon stuck, a
   # flaperon for a tail, the rudder for the canard. Between neighbouring losses g1 < g2 a true loss keeps
   # at least 4 g1 g2 / (g1 + g2)^2 of its best statistic: 82 % from 0.1 to 0.25, 89 % to 0.5, 96 % to
-  # 0.75, 98 % to floating (nu = 1). A loss below 0.1 (a surface at 90 % or more) is seen late or not at
-  # all. At the declaration the loss is estimated (a / b) and the detection names that effectiveness.
+  # 0.75, and 94 % at nu = 1 (where the floating test, a kind of its own, fits fully). A loss below
+  # 0.1 (a surface at 90 % or more) is seen late or not at all. At the declaration the loss is
+  # estimated (a / b) and the detection names that effectiveness (GLR; MMAE names its hypothesis').
   partial_losses: [0.1, 0.25, 0.5, 0.75]
 
 mmae:

@@ -93,8 +93,8 @@ sensors:
   # 1.704e-4 rad; rudder +/-30 deg -> 2.557e-4 rad; canards +/-27 deg -> 2.301e-4 rad. The white
   # noise std 0.05 deg = 8.727e-4 rad (about four steps) allows for demodulator noise and linkage
   # play. The same in every profile but "off": the sensor is the surface's, not the IMU's.
-  # A surface sensor reads the surface: a stuck one its frozen deflection, a floating one the
-  # deflection the thesis' model gives it (afti_fcs/core/plant.py AircraftPlant.sensed_surfaces).
+  # A surface sensor reads the surface: a stuck one its frozen deflection, a floating one 0, its trim
+  # (the thesis' floating tail makes no force perturbation: afti_fcs/core/plant.py sensed_surfaces).
   default:
     y:
       u: {std: 0.01, bias: 0.0, quantum: 0.0}

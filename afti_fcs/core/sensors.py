@@ -70,7 +70,7 @@ def _vector(value: Any, name: str, n: int) -> np.ndarray:
 
 @dataclass(frozen=True, eq=False)
 class SensorNoise:
-    """Per-channel noise std, bias and quantisation step of y (6) and x1_dot (8).
+    """Per-channel noise std, bias and quantisation step of y (6), x1_dot (8) and the surface positions (6).
 
     Attributes
     ----------
@@ -80,7 +80,10 @@ class SensorNoise:
         Shape (8,), units of the state rates (rad/s, ft/s^2, rad/s^2).
     std_surface, bias_surface, quantum_surface : numpy.ndarray
         Shape (6,), rad: the surface position sensors of :data:`SURFACE_SENSOR_NAMES`
-        (zero, perfect, where a profile has no ``surfaces`` section).
+        (zero where a profile has no ``surfaces`` section).
+    has_surfaces : bool
+        Whether the profile says what its surface position sensors are (a file profile
+        without a ``surfaces`` section does not: a detector reading them refuses it).
     name : str
         Profile name, e.g. ``"default"``.
 
@@ -97,6 +100,7 @@ class SensorNoise:
     bias_surface: np.ndarray = field(default_factory=lambda: np.zeros(N_SURFACE_SENSORS))
     quantum_surface: np.ndarray = field(default_factory=lambda: np.zeros(N_SURFACE_SENSORS))
     name: str = "custom"
+    has_surfaces: bool = True
 
     def __post_init__(self) -> None:
         for attr, n in (
@@ -175,6 +179,7 @@ def read_sensor_noise(path: Path, name: str) -> SensorNoise:
         bias_surface=surfaces["bias"],
         quantum_surface=surfaces["quantum"],
         name=name,
+        has_surfaces="surfaces" in profile,
     )
 
 

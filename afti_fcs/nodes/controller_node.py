@@ -343,6 +343,7 @@ class ControllerNode(AftiNode):
             EventKind.FAILURE_DETECTED, stamp, failure_type=mode.name, detection_time_s=detection.time_s,
             reconfiguration_time_s=swap_s, source="detector", method=detection.method,
             confidence=detection.confidence,
+            **({} if detection.effectiveness is None else {"effectiveness": detection.effectiveness}),
         )  # fmt: skip
 
     def _on_failure_event(self, msg: DiagnosticArray) -> None:

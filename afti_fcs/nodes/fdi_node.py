@@ -46,6 +46,8 @@ from afti_fcs.wire.records import DetectionRecord, EventKind, FdiStatus
 from afti_fcs.wire.startup import console_script
 
 N_Y = len(OUTPUT_NAMES)
+REALTIME_PENDING_SAMPLES = 50
+"""Real time: samples of inputs kept while waiting for the rest of a sample (1 s at T = 0.02 s)."""
 
 SURFACE_SENSOR_BOUNDS = COMMAND_BOUNDS[:N_SURFACE_SENSORS]
 """Beyond these a /afti/surface_sensors reading is junk (rad): without the Table 3-1 limits a surface
@@ -153,13 +155,27 @@ class FdiNode(AftiNode):
                         f"samples {self.next_k}..{complete[0] - 1} missed", throttle_duration_sec=1.0
                     )
                 self.next_k = complete[0]
-        if self.surface_sensors and not self.surfaces and self.next_k + 2 in self.measurements and not self.taken:
-            # Two samples on and not one reading ever came: the plant is not sending them.
+        k = self.next_k
+        if (
+            self.surface_sensors
+            and not self.taken
+            and not self.surfaces
+            and k in self.commands
+            and k + 1 in self.measurements
+        ):
+            # Sample k's measurement and command are in, the next measurement too, and not one reading ever came:
+            # the plant is not sending them (in lockstep the run waits here for ever).
             self.get_logger().error(
-                f"no {topics.SURFACE_SENSORS.name} reading for sample {self.next_k}: the plant publishes them only "
+                f"no {topics.SURFACE_SENSORS.name} reading for sample {k}: the plant publishes them only "
                 "with its surface_sensors true; set it, or this node's surface_sensors false",
                 throttle_duration_sec=5.0,
             )
+        if self.mode is Mode.REALTIME:
+            # Real time: inputs that never complete a sample must not pile up (a second's worth is kept).
+            newest = max((j for pending in self.inputs for j in pending), default=k)
+            for pending in self.inputs:
+                for old in [j for j in pending if j < newest - REALTIME_PENDING_SAMPLES]:
+                    del pending[old]
         while all(self.next_k in pending for pending in self.inputs):
             k = self.next_k
             y, x1dot = self.measurements.pop(k)

@@ -133,8 +133,8 @@ def _check_effectiveness(value: float) -> float:
 
 FAILURE_EFFECTIVENESS = ParameterSpec(
     "failure_effectiveness", P.DOUBLE, PARTIAL_EFFECTIVENESS,
-    "a partial failure_type only: fraction of its force and moment the surface keeps, in (0, 1) (ignored for "
-    "floating and stuck)", validate=_check_effectiveness,
+    "a partial failure_type only: fraction of its force and moment the surface keeps, in (0, 1) (checked "
+    "whatever the failure_type, used by a partial one only)", validate=_check_effectiveness,
 )  # fmt: skip
 USE_FAILURE_INJECTOR = ParameterSpec(
     "use_failure_injector", P.BOOL, True, "lockstep: wait for the failure injector's status of every sample"
@@ -357,8 +357,8 @@ FAILURE_INJECTOR = NodeParameters(
         *COMMON,
         FAILURE_TYPE.but(description="the failure to announce, <surface>_floating|stuck|partial"),
         FAILURE_EFFECTIVENESS.but(description="a partial failure_type only: fraction of its force and moment the "
-                                              "surface keeps, in (0, 1), announced with the failure (ignored for "
-                                              "floating and stuck)"),
+                                              "surface keeps, in (0, 1), announced with the failure (checked "
+                                              "whatever the failure_type, used by a partial one only)"),
         FAILURE_TIME,
         ParameterSpec("lockstep_lead_samples", P.INTEGER, 50,
                       "lockstep: samples whose status is sent ahead of the tick, so the loop never waits for it; a "

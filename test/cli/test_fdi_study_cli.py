@@ -35,11 +35,11 @@ def test_the_summary_has_the_issues_keys_and_counts_every_run(studies):
     assert (summary["runs_healthy"], summary["runs_failed"]) == (7 * 4, 7 * 5 * 2)
     assert summary["healthy_flight_s"] > 0 and summary["surface_sensors"] is False
     assert len(summary["runs"]) == 7 * (4 + 10)
-    assert [c["maneuver"] for c in summary["cases"]][0] == "g_command"
+    assert len(summary["cases"]) == 7 and {c["flight_condition"] for c in summary["cases"]} == {"0.9M"}
     html = (d / "fdi_study.html").read_text()
     assert "Failure detection study" in html and "analytical redundancy" in html
     assert (d / "fdi_latency.png").stat().st_size > 0
-    assert 'src="fdi_latency.png"' in html or "fdi_latency.png" in html
+    assert "fdi_latency.png" in html
 
 
 def test_no_false_alarm_every_failure_isolated_and_partial_effectiveness_estimated(studies):

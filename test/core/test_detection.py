@@ -281,7 +281,7 @@ def test_a_partial_failure_is_isolated_with_how_much_is_left(design, effectivene
     if effectiveness == 0.8:
         one_loss = dataclasses.replace(load_detection_config().glr, partial_losses=(0.5,))
         single, _ = detect_run(run, make_detector("glr", "0.9M", settings=one_loss))
-        assert single is None or single.failure.name != "right_tail_partial"
+        assert single is not None and single.failure.name == "right_tail_stuck"
     # In the loop: the controller swaps to the six-surface design for the effectiveness the detector found.
     closed = simulate_case(
         design.case,

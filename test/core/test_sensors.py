@@ -174,12 +174,26 @@ def test_surface_position_sensors_values_noise_and_own_stream(default):
         source.corrupt_surfaces(0, np.zeros(7))
 
 
-def test_a_profile_without_surfaces_reads_them_perfectly_and_an_unknown_section_is_refused(tmp_path):
+def test_a_profile_without_surfaces_says_so_and_an_unknown_section_is_refused(tmp_path):
     data = yaml.safe_load((config_dir() / "disturbances.yaml").read_text())
     data["sensors"]["default"].pop("surfaces")
     data["sensors"]["mems"]["surface"] = data["sensors"]["mems"].pop("surfaces")
     path = tmp_path / "disturbances.yaml"
     path.write_text(yaml.safe_dump(data))
-    assert not read_sensor_noise(path, "default").std_surface.any()
+    bare = read_sensor_noise(path, "default")
+    assert not bare.std_surface.any() and not bare.has_surfaces and load_sensor_noise("default").has_surfaces
     with pytest.raises(ConfigError, match=r"sensors.mems: unknown section\(s\) surface; expected y, x1dot, surfaces"):
         read_sensor_noise(path, "mems")
+
+
+def test_a_detector_reading_surface_sensors_refuses_a_profile_that_does_not_describe_them(tmp_path, monkeypatch):
+    from afti_fcs.core.detection import hypotheses
+
+    data = yaml.safe_load((config_dir() / "disturbances.yaml").read_text())
+    data["sensors"]["default"].pop("surfaces")
+    path = tmp_path / "disturbances.yaml"
+    path.write_text(yaml.safe_dump(data))
+    monkeypatch.setattr(hypotheses, "load_sensor_noise", lambda name: read_sensor_noise(path, name))
+    assert hypotheses.measurement_noise("default").shape == (14, 14)  # without the sensors it is fine
+    with pytest.raises(ConfigError, match="profile 'default' has no 'surfaces' section"):
+        hypotheses.measurement_noise("default", surface_sensors=True)

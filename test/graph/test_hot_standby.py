@@ -73,9 +73,14 @@ def test_without_a_standby_a_killed_controller_ends_in_a_departure_and_a_finishe
     assert all(codes[n] == 0 for n in (topics.RECORDER_NODE, topics.COMMAND_NODE, topics.FAILURE_INJECTOR_NODE))
     assert open_recording(tmp_path / "run.mcap").finished
     run = load_run(tmp_path / "run.mcap", label="killed")
-    timeout = run.event_time("command_timeout")
+    # The kill's timeout. On a host overloaded by other work a command can also come late at start-up
+    # (once, at 0.22 s, with a second graph test running beside this one): recorded, not this test's point.
+    timeouts = [e.time_s for e in run.events if e.kind == "command_timeout"]
+    timeout = next((t for t in timeouts if t >= CRASH_AT_S), None)
+    record_property("command_timeouts_before_kill", sum(t < CRASH_AT_S for t in timeouts))
     departed = next(e for e in run.events if e.kind == "departed")
     record_property("departed_after_kill_s", departed.time_s - CRASH_AT_S)
+    assert timeout is not None, f"no command timeout after the kill at {CRASH_AT_S} s (timeouts at {timeouts})"
     assert CRASH_AT_S + 0.2 <= timeout <= CRASH_AT_S + 0.3  # held for command_timeout_s, then neutral
     assert timeout < departed.time_s < 6.0
     assert np.isfinite(run.result.x).all()  # ended at the envelope, not at 1e50

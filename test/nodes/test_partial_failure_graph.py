@@ -124,6 +124,7 @@ def test_the_detector_estimates_the_effectiveness_and_lockstep_flies_the_batch_t
     batch, _case = batch_result(params, "keep")
     detection = batch.info["detection"]
     assert heard.time_s == pytest.approx(detection.time_s, abs=1e-9)
+    # as every lockstep figure, to 1e-9: the node reads the measurement in SI, the batch in thesis units
     assert heard.effectiveness == pytest.approx(detection.failure.effectiveness, rel=REL)
     assert_is_the_batch_run(run, batch)
     # the swap's gains are designed for the failure the detector named, at its estimate

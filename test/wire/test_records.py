@@ -54,12 +54,12 @@ def test_failure_event_round_trip():
 
 
 def test_detection_round_trip_carries_a_partial_failures_estimated_effectiveness():
-    partial = DetectionRecord("rudder_partial", 2.04, 0.97, "glr", effectiveness=0.27)
+    partial = DetectionRecord("rudder_partial", 2.04, 0.97, "glr", effectiveness=1 / 3)  # not a short decimal
     floating = DetectionRecord("right_tail_floating", 2.02, 1.0, "glr")
     for record in (partial, floating):
         assert DetectionRecord.from_msg(_through_cdr(record.to_msg(2_040_000_000))) == record
         assert FdiStatus.from_msg(_through_cdr(FdiStatus(record).to_msg(2_060_000_000))).detection == record
-    assert partial.failure.effectiveness == 0.27 and partial.failure.name == "rudder_partial"
+    assert partial.failure.effectiveness == 1 / 3 and partial.failure.name == "rudder_partial"
     assert floating.failure.effectiveness == 0.0
     bad = DetectionRecord("right_tail_floating", 2.02, 1.0, "glr", effectiveness=0.5).to_msg(0)
     with pytest.raises(MessageError, match="'effectiveness' must be in \\(0, 1\\) and only for a partial failure"):

@@ -10,10 +10,11 @@ settings object is given.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -75,11 +76,16 @@ def _actuator_order(value: ActuatorOrder | str) -> ActuatorOrder:
         ) from None
 
 
-def _get_losses(section, where: str) -> tuple[float, ...]:
-    value = section.get("partial_losses")
+def _get_losses(section: Mapping[str, Any], where: str) -> tuple[float, ...]:
+    if "partial_losses" not in section:
+        raise ConfigError(f"{where}: missing key 'partial_losses'")
+    value = section["partial_losses"]
     if not isinstance(value, list) or not value:
         raise ConfigError(f"{where}: 'partial_losses' must be a non-empty list of numbers in (0, 1), found {value!r}")
-    return tuple(as_float(v, f"{where}: partial_losses") for v in value)
+    losses = [as_float(v, f"{where}: partial_losses") for v in value]
+    if len(set(losses)) != len(losses):
+        raise ConfigError(f"{where}: 'partial_losses' has a loss twice, found {value!r} (each is a test of its own)")
+    return tuple(losses)
 
 
 def _get_int(section: dict, key: str, where: str) -> int:

@@ -39,7 +39,8 @@ log-likelihood ratio of "f from theta" against healthy is::
 
 The magnitude of floating (1) and stuck (1) failures is known, so each is a simple
 likelihood ratio. A partial failure's loss nu = 1 - e is not: its signature is nu
-times the unit one (rho_u, that of the floating surface), so l(nu) = nu a - nu^2 b / 2
+times the unit one (rho_u: the hypothesis' signature divided by its nominal loss; without
+surface sensors that of the floating surface), so l(nu) = nu a - nu^2 b / 2
 with a = sum rho_u' S^-1 r and b = sum rho_u' S^-1 rho_u, and the test takes the
 largest over a grid of losses (``partial_losses``), each a simple likelihood ratio
 again. At the declaration the loss is estimated, nu_hat = a / b (least squares, its

@@ -110,7 +110,8 @@ class HypothesisModel:
         (m, n) measurement matrix of z = (y, x1_dot[, surface positions]): m = 14, or 20
         with surface sensors.
     weights : numpy.ndarray
-        (7,) how much of each surface's contribution acts (1 healthy, 0 floating or jammed).
+        (7,) how much of each surface's contribution acts (1 healthy, its effectiveness
+        partial, 0 floating or jammed).
     feedthrough : numpy.ndarray
         (m, 7) G: what a unit deflection of each surface, as the actuator model gives
         it, adds to z under this hypothesis.
@@ -178,6 +179,11 @@ def measurement_noise(
         std = np.zeros(m)
     else:
         noise = load_sensor_noise(sensor_noise)
+        if surface_sensors and not noise.has_surfaces:
+            raise ConfigError(
+                f"sensor-noise profile '{sensor_noise}' has no 'surfaces' section; the detector reads the surface "
+                "position sensors and needs their noise"
+            )
         biases = (noise.bias_y, noise.bias_x1dot, *((noise.bias_surface,) if surface_sensors else ()))
         if any(np.any(b != 0.0) for b in biases):
             raise ConfigError(

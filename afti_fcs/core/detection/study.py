@@ -13,9 +13,10 @@ What the defaults are and why:
   quiet in them is quiet in 99.9 % of flight;
 - failure instants 0.5 s and 1.5 s into the maneuver (the surfaces are on
   their way and away from trim), and 2.5 s in the full study;
-- a partial failure leaves 25 %, 50 % or 75 % effectiveness (the instants in
-  turn, :data:`PARTIAL_EFFECTIVENESSES`): the detector must find how much, not
-  only that (its estimate is in each outcome);
+- a partial failure leaves 25 %, 50 % or 75 % effectiveness, one per instant
+  (0.5, 1.5, 2.5 s: :data:`PARTIAL_EFFECTIVENESSES`, so the quick study's two
+  instants fly 25 % and 50 % only): the detector must find how much, not only
+  that (its estimate is in each outcome);
 - no surface limits in the plant nor in the detector's actuator model (the
   thesis cases fly without them; ``make_detector(limits=True)`` models them);
 - a false alarm is a detection in a healthy run, or one before the failure
