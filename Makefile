@@ -34,7 +34,7 @@ envelope: $(STAMP)
 test: $(STAMP)
 	$(BIN)/python -m pytest -q test
 
-# Everything but the tests that start node processes (marked graph) or Dask clusters (marked cluster): well under a minute.
+# Everything but the tests that start node processes (marked graph) or Dask clusters (marked cluster): about 3 minutes on 2 cores.
 test-fast: $(STAMP)
 	$(BIN)/python -m pytest -q -m "not graph and not cluster" test
 
