@@ -16,7 +16,7 @@ from afti_fcs.core.cases import load_case
 from afti_fcs.core.disturbances import Disturbances
 from afti_fcs.core.runs import default_duration_s, simulate_case
 from afti_fcs.core.simulation import SimulationOptions
-from afti_fcs.core.units import outputs_from_si, states_from_si
+from afti_fcs.core.units import outputs_from_si
 from afti_fcs.wire import topics
 
 pytestmark = pytest.mark.graph
@@ -40,12 +40,7 @@ def test_lockstep_flies_the_batch_runs_gusts_and_sensor_noise(domain, tmp_path):
     options = SimulationOptions(duration_s=default_duration_s(case.command), failure_time_s=2.0,
                                 detection_delay_s=0.1, disturbances=disturbances)  # fmt: skip
     batch = simulate_case(case, options)
-    n = len(batch.t_s)
-    stamps, x_si = run.collector.vectors(topics.STATE)
-    np.testing.assert_array_equal(stamps, np.arange(n) * T_NS)
-    assert relative_error(np.array([states_from_si(v) for v in x_si]), batch.x) < REL
-    _, command = run.collector.vectors(topics.ACTUATOR_COMMAND)
-    assert relative_error(command, batch.command) < REL
+    run.assert_is_the_batch_run(batch, rel=REL)
     # the measurement topic carries what the sensors gave (noise included), the state topic the truth
     _, measured = run.collector.vectors(topics.MEASUREMENT)
     y_sensed = np.array([outputs_from_si(v[:6]) for v in measured])

@@ -19,7 +19,6 @@ from support.process import PARAMS, fly
 
 from afti_fcs.core.errors import ConfigError
 from afti_fcs.core.sensors import SURFACE_SENSOR_NAMES, load_sensor_noise
-from afti_fcs.core.units import states_from_si
 from afti_fcs.graph.demo import batch_result, fly_recorded, recorded_graph
 from afti_fcs.recording.reader import open_recording
 from afti_fcs.wire import topics
@@ -81,11 +80,7 @@ def test_lockstep_with_the_detector_is_the_batch_run_with_it(detected):
     params, detect_run = detected
     batch, _case = batch_result(params, "keep")
     n = len(batch.t_s)
-    stamps, x_si = detect_run.collector.vectors(topics.STATE)
-    np.testing.assert_array_equal(stamps, np.arange(n) * T_NS)
-    assert relative_error(np.array([states_from_si(v) for v in x_si]), batch.x) < REL
-    _, command = detect_run.collector.vectors(topics.ACTUATOR_COMMAND)
-    assert relative_error(command, batch.command) < REL
+    detect_run.assert_is_the_batch_run(batch, rel=REL)
     detection = batch.info["detection"]
     (heard,) = [DetectionRecord.from_msg(m) for m in detect_run.collector.got(topics.DETECTION)]
     assert (heard.failure_type, heard.time_s) == (detection.failure.name, pytest.approx(detection.time_s, abs=1e-9))

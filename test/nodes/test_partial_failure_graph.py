@@ -22,7 +22,6 @@ from support.process import PARAMS, fly
 from afti_fcs.core.cases import load_case
 from afti_fcs.core.failures import FAILURE_MODES
 from afti_fcs.core.runs import design_case
-from afti_fcs.core.units import states_from_si
 from afti_fcs.graph.demo import batch_result
 from afti_fcs.wire import topics
 from afti_fcs.wire.records import DetectionRecord, FailureEvent, GainSet
@@ -71,16 +70,6 @@ def detect_run(tmp_path_factory):
     return _fly(DETECT_FILE, tmp_path_factory, "detect", (*topics.CONTROL_NODES, topics.FDI_NODE))
 
 
-def assert_is_the_batch_run(run, batch) -> None:
-    """Every sample's state and command of the lockstep ``run`` are the batch run's, to :data:`REL`."""
-    n = len(batch.t_s)
-    stamps, x_si = run.collector.vectors(topics.STATE)
-    np.testing.assert_array_equal(stamps, np.arange(n) * T_NS)
-    assert relative_error(np.array([states_from_si(v) for v in x_si]), batch.x) < REL
-    _, command = run.collector.vectors(topics.ACTUATOR_COMMAND)
-    assert relative_error(command, batch.command) < REL
-
-
 def gain_sets(run) -> list[GainSet]:
     """The gain sets the controller announced, in order."""
     return [g for m in run.collector.got(topics.GAINS) for g in GainSet.from_msg(m)]
@@ -98,7 +87,7 @@ def test_lockstep_flies_the_batch_twin_of_the_partial_failure_at_its_effectivene
     params, run = oracle_run
     batch, _case = batch_result(params, "keep")
     assert batch.info["failure"] == PARTIAL
-    assert_is_the_batch_run(run, batch)
+    run.assert_is_the_batch_run(batch, rel=REL)
     # not the default effectiveness's run: 0.8 is flown, not 0.5
     default, _ = batch_result(partial_params(ORACLE_FILE, tmp_path / "half.yaml", 0.5), "keep")
     assert relative_error(default.x, batch.x) > 1e-4
@@ -126,7 +115,7 @@ def test_the_detector_estimates_the_effectiveness_and_lockstep_flies_the_batch_t
     assert heard.time_s == pytest.approx(detection.time_s, abs=1e-9)
     # as every lockstep figure, to 1e-9: the node reads the measurement in SI, the batch in thesis units
     assert heard.effectiveness == pytest.approx(detection.failure.effectiveness, rel=REL)
-    assert_is_the_batch_run(run, batch)
+    run.assert_is_the_batch_run(batch, rel=REL)
     # the swap's gains are designed for the failure the detector named, at its estimate
     _healthy, failed = gain_sets(run)
     expected = design_case(TWIN, failure=heard.failure).gains.K0

@@ -26,12 +26,14 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.publisher import Publisher
 
+from afti_fcs.core.units import states_from_si
 from afti_fcs.graph.launcher import NodeExit, NodeGraph, NodeSpec, node_command
 from afti_fcs.recording.reader import message_class
 from afti_fcs.wire import topics
 from afti_fcs.wire.messages import stamp_ns, status_values
 from afti_fcs.wire.records import RunEvent
 from afti_fcs.wire.topics import CONTROL_NODES
+from support.loops import relative_error
 
 REPO = Path(__file__).resolve().parents[2]
 PARAMS = REPO / "config" / "params"
@@ -245,6 +247,15 @@ class GraphRun:
         culprits = [e for e in self.exits if e.failed or (e.name == "plant_node" and self.plant_returncode != 0)]
         report = "\n".join(f"{e.name} exited {e.returncode}; its log ends:\n{e.tail(20)}" for e in culprits)
         assert self.plant_returncode == 0 and not culprits, f"plant_node returned {self.plant_returncode}\n{report}"
+
+    def assert_is_the_batch_run(self, batch, *, rel: float = 1e-9, period_ns: int = 20_000_000) -> None:
+        """Each sample's state and command of this lockstep run are the batch ``SimulationResult``'s, to ``rel``."""
+        n = len(batch.t_s)
+        stamps, x_si = self.collector.vectors(topics.STATE)
+        np.testing.assert_array_equal(stamps, np.arange(n) * period_ns)
+        assert relative_error(np.array([states_from_si(v) for v in x_si]), batch.x) < rel
+        _, command = self.collector.vectors(topics.ACTUATOR_COMMAND)
+        assert relative_error(command, batch.command) < rel
 
 
 def fly(
