@@ -130,6 +130,17 @@ def failure_mode(name: str) -> FailureMode:
         raise UnknownNameError(f"unknown failure type '{name}'; expected one of {', '.join(FAILURE_MODES)}") from None
 
 
+def failure_at(name: str, effectiveness: float | None) -> FailureMode:
+    """The failure called ``name``; a partial one at ``effectiveness`` (fraction) when given, else its default.
+
+    The other kinds have no effectiveness to set: ``effectiveness`` is ignored for them.
+    """
+    mode = failure_mode(name)
+    if effectiveness is not None and mode.kind is FailureKind.PARTIAL:
+        return mode.with_effectiveness(effectiveness)
+    return mode
+
+
 def failure_for_surface(label: str, kind: FailureKind = FailureKind.FLOATING) -> FailureMode:
     """The failure of ``kind`` of the surface labelled ``label`` (e.g. ``right_tail``)."""
     return failure_mode(f"{label}_{FailureKind(kind).value}")

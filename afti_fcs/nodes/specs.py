@@ -22,8 +22,8 @@ from afti_fcs.core.failures import (
     FAILURE_MODES,
     PARTIAL_EFFECTIVENESS,
     THESIS_FAILURE,
-    FailureKind,
     FailureMode,
+    failure_at,
     failure_mode,
 )
 from afti_fcs.core.flight_conditions import check_name
@@ -443,9 +443,8 @@ def failure_of(get: Callable[[str], Any]) -> FailureMode:
     ``failure_effectiveness`` (fraction) applies to a partial failure only. The nodes and the demo's batch twin
     build it here alike, so the graph and the batch fly the same failure.
     """
-    mode = failure_mode(get("failure_type"))
     effectiveness = float(get("failure_effectiveness"))  # read always: every node declares what its spec lists
-    return mode.with_effectiveness(effectiveness) if mode.kind is FailureKind.PARTIAL else mode
+    return failure_at(get("failure_type"), effectiveness)
 
 
 def plant_disturbances(get: Callable[[str], Any]) -> Disturbances:

@@ -26,7 +26,7 @@ import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
 from afti_fcs.core.errors import AftiError, MessageError
-from afti_fcs.core.failures import FailureKind, FailureMode, failure_mode
+from afti_fcs.core.failures import FailureKind, FailureMode, failure_at, failure_mode
 from afti_fcs.wire import topics
 from afti_fcs.wire.messages import diagnostic_array, stamp_ns
 
@@ -161,14 +161,6 @@ def _effectiveness(v: _Values, failure_type: str, topic: str) -> float | None:
     return effectiveness
 
 
-def _failure_with(failure_type: str, effectiveness: float | None) -> FailureMode:
-    """The failure named, a partial one with ``effectiveness`` when given (else the mode's default)."""
-    mode = failure_mode(failure_type)
-    if effectiveness is not None and mode.kind is FailureKind.PARTIAL:
-        return mode.with_effectiveness(effectiveness)
-    return mode
-
-
 # -- the failure ----------------------------------------------------------------------------------
 
 
@@ -206,7 +198,7 @@ class FailureEvent:
     @property
     def failure(self) -> FailureMode:
         """The failure that happened, a partial one with its effectiveness."""
-        return _failure_with(self.failure_type, self.effectiveness)
+        return failure_at(self.failure_type, self.effectiveness)
 
     def values(self) -> dict[str, object]:
         """The key/values this record travels as."""
@@ -311,7 +303,7 @@ class DetectionRecord:
     @property
     def failure(self) -> FailureMode:
         """The failure named, a partial one with the estimated effectiveness."""
-        return _failure_with(self.failure_type, self.effectiveness)
+        return failure_at(self.failure_type, self.effectiveness)
 
     def values(self) -> dict[str, object]:
         """The key/values this record travels as."""
