@@ -1,15 +1,17 @@
 """Benchmark of the node graph against the floor of this machine, in the same run.
 
 Not a test: it prints figures. First the floor: a bare two-process rclpy
-ping-pong of a measurement-sized JointState (14 values) with each executor.
-Then, for each executor (SingleThreadedExecutor and rclpy's EventsExecutor), a
-real-time run of the real-time demo's scenario with all nodes and the recorder;
-every figure is printed beside the floor and as a ratio to it. From the
-recording and /proc:
+ping-pong of a measurement-sized JointState (14 values) with each executor,
+back to back (both processes hot) and paced at one ping per T, as the loop
+sends its messages (both processes idle in between). Then, for each executor
+(SingleThreadedExecutor and rclpy's EventsExecutor), a real-time run of the
+real-time demo's scenario with all nodes and the recorder; every latency is
+printed beside the paced floor and as a ratio to it. From the recording and /proc:
 
 - controller period jitter: p50/p99/max of the period between samples, overruns (> 1.5 T);
 - callback count vs expected (run length / T): drift shows as a deficit;
-- latency: sensor-to-command (command publish time - measurement stamp) and the
+- latency: the measurement's departure (its publish time - its stamp, the frame
+  boundary), sensor-to-command (command publish time - measurement stamp) and the
   plant's own plant -> controller -> plant round trip (median/p99, its /diagnostics);
 - CPU per node process (user + system time over the run's wall time) and of the whole graph.
 
@@ -73,8 +75,12 @@ except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
 """The far end of the ping-pong: echoes every /bench/ping on /bench/pong."""
 
 
-def pingpong(executor: str, count: int) -> dict[str, float]:
-    """Round trip (ms) of a measurement-sized JointState through a second process, both on ``executor``."""
+def pingpong(executor: str, count: int, period_s: float = 0.0) -> dict[str, float]:
+    """Round trip (ms) of a measurement-sized JointState through a second process, both on ``executor``.
+
+    ``period_s`` 0: back to back, each ping as soon as the last pong came (both processes stay hot);
+    otherwise one ping at the start of each period, as the loop samples (both processes idle in between).
+    """
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.experimental import EventsExecutor
@@ -104,7 +110,11 @@ def pingpong(executor: str, count: int) -> dict[str, float]:
                 raise RuntimeError("ping-pong endpoints did not match")
         msg = joint_state(0, MEASUREMENT_NAMES, np.zeros(len(MEASUREMENT_NAMES)))
         rtt = []
+        next_ping = time.perf_counter()
         for i in range(count + 50):  # the first 50 warm up
+            if period_s:
+                next_ping += period_s
+                time.sleep(max(0.0, next_ping - time.perf_counter()))
             n, t0 = len(got), time.perf_counter_ns()
             pub.publish(msg)
             while len(got) == n:
@@ -194,6 +204,10 @@ def realtime_run(
         [(m.publish_time_ns - (msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec)) * 1e-9
          for m, msg in commands]
     )  # fmt: skip
+    measurement_out = np.array(
+        [(m.publish_time_ns - (msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec)) * 1e-9
+         for m, msg in rec.decoded(topics.MEASUREMENT.name)]
+    )  # fmt: skip
     plant_diag = [
         {kv.key: kv.value for kv in msg.status[0].values}
         for _, msg in rec.decoded(topics.DIAGNOSTICS.name)
@@ -212,6 +226,7 @@ def realtime_run(
         "period_p99_ms": float(np.percentile(period, 99) * 1e3),
         "period_max_ms": float(period.max() * 1e3),
         "overruns": int(np.sum(period > 1.5 * T)),
+        "out_p50_ms": float(np.median(measurement_out) * 1e3),
         "s2c_p50_ms": float(np.median(sensor_to_command) * 1e3),
         "s2c_p99_ms": float(np.percentile(sensor_to_command, 99) * 1e3),
         "rtt_p50_ms": float(last.get("command_latency_median_s", "nan")) * 1e3,
@@ -249,16 +264,26 @@ def main() -> None:
     parser.add_argument("--duration", type=float, default=600.0, help="real-time run length per executor (s)")
     parser.add_argument("--lockstep-duration", type=float, default=10.0, help="simulated length of the lockstep run")
     parser.add_argument("--executors", nargs="+", default=["single_threaded", "events"])
-    parser.add_argument("--pings", type=int, default=2000, help="round trips of the floor's ping-pong")
+    parser.add_argument("--pings", type=int, default=2000, help="round trips of the floor's back-to-back ping-pong")
+    parser.add_argument("--paced-pings", type=int, default=500, help="round trips of the floor's ping-pong paced at T")
     parser.add_argument("--no-hogs", action="store_true", help="skip the run with both cores hogged")
     parser.add_argument("--no-cfs", action="store_true", help="skip the run on the normal scheduler")
     args = parser.parse_args()
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     print(f"ROS_DOMAIN_ID={os.environ.get('ROS_DOMAIN_ID', '0')}, {os.cpu_count()} CPUs")
     floor = {e: pingpong(e, args.pings) for e in args.executors}
-    print(f"\nfloor: bare two-process JointState ping-pong ({args.pings} round trips):")
-    for e, f in floor.items():
-        print(f"  {e:16} round trip p50 {f['p50_ms']:.3f} ms, p99 {f['p99_ms']:.3f} ms")
+    # The loop's own pacing: one message per period, each after the processes sat idle (on this KVM
+    # guest a hop after 20 ms idle costs several times a back-to-back one, even with idle CPUs polling).
+    paced = {e: pingpong(e, args.paced_pings, period_s=T) for e in args.executors}
+    print(
+        f"\nfloor: bare two-process JointState ping-pong, back to back ({args.pings} round trips) and one per "
+        f"{T * 1e3:.0f} ms ({args.paced_pings}):"
+    )
+    for e in args.executors:
+        print(
+            f"  {e:16} back to back p50 {floor[e]['p50_ms']:.3f} ms, p99 {floor[e]['p99_ms']:.3f} ms; "
+            f"paced p50 {paced[e]['p50_ms']:.3f} ms, p99 {paced[e]['p99_ms']:.3f} ms"
+        )
     with tempfile.TemporaryDirectory(prefix="afti_bench_") as tmp:
         work = Path(tmp)
         results = [realtime_run(e, args.duration, work) for e in args.executors]
@@ -266,16 +291,16 @@ def main() -> None:
             results.append(realtime_run(args.executors[-1], args.duration, work, tag="_cfs", priority=0))
         print(f"\nreal time, {args.duration:.0f} s per executor ({REALTIME_PARAMS.name}, all nodes + recorder);")
         print("fifo: the plant and the controller on SCHED_FIFO 50 (realtime_priority), cfs: the normal scheduler;")
-        print("round trips in ms and (x) as a ratio to the floor's of the same executor:")
+        print("latencies in ms and (x) as a ratio to the paced floor's (one ping per T) of the same executor:")
         header = (
             f"{'run':16} {'samples':>8} {'expected':>8} {'p50 ms':>7} {'p99 ms':>7} {'max ms':>7} "
-            f"{'overruns':>8} {'s2c p50':>16} {'s2c p99':>16} {'rtt p50':>16} {'rtt p99':>16} stable"
+            f"{'overruns':>8} {'out p50':>7} {'s2c p50':>16} {'s2c p99':>16} {'rtt p50':>16} {'rtt p99':>16} stable"
         )
         print(header)
         for r in results:
-            f = floor[r["executor"]]
+            f = paced[r["executor"]]
             print(f"{r['label']:16} {r['samples']:8d} {r['expected']:8d} {r['period_p50_ms']:7.2f} "
-                  f"{r['period_p99_ms']:7.2f} {r['period_max_ms']:7.2f} {r['overruns']:8d} "
+                  f"{r['period_p99_ms']:7.2f} {r['period_max_ms']:7.2f} {r['overruns']:8d} {r['out_p50_ms']:7.2f} "
                   f"{_ratio(r['s2c_p50_ms'], f['p50_ms'])} {_ratio(r['s2c_p99_ms'], f['p99_ms'])} "
                   f"{_ratio(r['rtt_p50_ms'], f['p50_ms'])} {_ratio(r['rtt_p99_ms'], f['p99_ms'])} "
                   f"{r['stable']}")  # fmt: skip

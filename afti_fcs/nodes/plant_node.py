@@ -122,6 +122,16 @@ GATE_NAMES = GateNames(
 )
 
 
+def frame_sampled(now_s: float, last_frame: int, sample_s: float) -> int:
+    """Real time, d > 0: the frame boundary a sampling call at run time ``now_s`` (s) samples.
+
+    The boundary passed last, but never one sampled already: a call that
+    comes a little early (clock rounding) takes the next frame, a late one
+    (more than a period) the latest boundary, skipping those it missed.
+    """
+    return max(last_frame + 1, int(now_s / sample_s + 1e-9))
+
+
 class PlantNode(AftiNode):
     """The aircraft + actuator integrator (see module docstring)."""
 
@@ -138,6 +148,7 @@ class PlantNode(AftiNode):
         order = ActuatorOrder(self.parameter("actuator_order"))
         integration = self.parameter("integration")
         self.sample_s = self.parameter("realtime_sample_s", default=self.period_s)
+        self.wake_lead_s = self.parameter("realtime_wake_lead_s")
         command_timeout_s = self.parameter("command_timeout_s", on_change=self._set_command_timeout)
         timeout_action = self.parameter("timeout_action", on_change=self._set_timeout_action)
         self.lockstep_wait_s = self.parameter("lockstep_wait_s")
@@ -301,10 +312,12 @@ class PlantNode(AftiNode):
         if self.mode is Mode.LOCKSTEP:
             self.run_start_ns = 0
         else:
-            # Run time 0 is the sampling timer's phase, so its calls fall on the frame boundaries j T.
+            # Run time 0 is the sampling timer's phase, so its calls fall on the frame boundaries j T
+            # (with d > 0, realtime_wake_lead_s before them: _realtime_sample waits out the rest).
             timer = self.create_timer(self.sample_s, self._realtime_sample)
             next_call_ns = self.get_clock().now().nanoseconds + (timer.time_until_next_call() or 0)
-            self.run_start_ns = next_call_ns - int(round(self.sample_s * 1e9))
+            lead_s = self.wake_lead_s if self.schedule is not None else 0.0
+            self.run_start_ns = next_call_ns - int(round((self.sample_s - lead_s) * 1e9))
         self.run_start_pub.publish(header(self.run_start_ns, topics.RUN_START.frame_id))
         self.publish_event(
             EventKind.RUN_START, self.run_start_ns, flight_condition=self.flight_condition, maneuver=self.maneuver
@@ -669,13 +682,31 @@ class PlantNode(AftiNode):
         """Real time: the run time of this sample: the wall instant (d = 0), or the frame boundary passed last."""
         if self.schedule is None:
             return now
-        frame = max(self.frame + 1, int(now / self.sample_s + 1e-9))
+        frame = frame_sampled(now, self.frame, self.sample_s)
         self.frame = frame
         return frame * self.sample_s
+
+    def _wait_for_frame(self, now: float) -> float:
+        """Real time, d > 0: wait (busy) for the frame boundary this early timer call is for; the run time then.
+
+        The timer wakes ``realtime_wake_lead_s`` early because its wake-up is
+        late by a variable 0.1-0.5 ms here; waiting out at most the lead on the
+        clock puts the measurement out at the boundary, as a flight computer's
+        frame clock would. Nothing else is due then: the frame's command came
+        long before and the next one answers this measurement.
+        """
+        boundary_ns = self.run_start_ns + round(frame_sampled(now + self.wake_lead_s, self.frame, self.sample_s)
+                                                * self.sample_s * 1e9)  # fmt: skip
+        clock = self.get_clock()
+        while clock.now().nanoseconds < boundary_ns:
+            pass
+        return self._wall_run_time_s()
 
     def _realtime_sample(self) -> None:
         """Sample the aircraft and publish: the measurement first, the controller waits for it."""
         now = self._wall_run_time_s()
+        if self.schedule is not None and self.wake_lead_s > 0.0:
+            now = self._wait_for_frame(now)
         end = None if self.n_samples is None else self.n_samples * self.period_s
         t = self._sample_instant(now)
         if end is not None:

@@ -222,6 +222,10 @@ PLANT = NodeParameters(
                       choices=INTEGRATIONS),
         ParameterSpec("realtime_sample_s", P.DOUBLE, Derived("sampling_time_s"),
                       "real time: measurement/publish period", unit="s", low=1e-4, high=1.0),
+        ParameterSpec("realtime_wake_lead_s", P.DOUBLE, 0.0005,
+                      "real time, computation_delay_s > 0: the sampling timer wakes this long before each frame "
+                      "boundary and the node waits out the rest, so the measurement leaves at the boundary "
+                      "instead of a timer wake-up later (0: wake at the boundary)", unit="s", low=0.0, high=0.005),
         ParameterSpec("command_timeout_s", P.DOUBLE, 0.2,
                       "hold the last command this long when the controller is silent", unit="s", low=0.0,
                       read_only=False),

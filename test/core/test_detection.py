@@ -297,6 +297,17 @@ def test_a_partial_failure_is_isolated_with_how_much_is_left(design, effectivene
     assert closed.active[-1] == "failed"
 
 
+def test_a_partial_failure_estimated_with_nothing_left_is_declared_floating(right_tail_floating):
+    """A bank without the floating hypothesis sees the floating tail as partial with its loss estimated at 1:
+    effectiveness 0 is the floating model, so the detection names it floating (not partial at 1 %)."""
+    names = ("right_tail_partial", "right_tail_stuck")
+    detector = make_detector("glr", "0.9M", failures=[FAILURE_MODES[n] for n in names])
+    detection, _ = detect_run(right_tail_floating, detector)
+    assert detection is not None and detection.failure is FAILURE_MODES["right_tail_floating"]
+    assert T - 1e-9 <= detection.time_s - FAILURE_TIME_S <= 0.1
+    # The rule has a limit: a tail with 20 % left is still declared partial, at its estimate (test above).
+
+
 def test_the_fourth_order_actuators_of_eq_2_38_are_flown_by_the_actuator_model(design):
     """Eq. 2-38's actuators lag more than Eq. 2-39's: a detector must model the ones the aircraft has.
 

@@ -25,17 +25,20 @@ T_NS = 20_000_000
 
 
 class _Capture:
-    """Stands in for a publisher: keeps what would be sent."""
+    """Stands in for a publisher: keeps what would be sent, and the wall time (s) it was sent at."""
 
-    def __init__(self) -> None:
+    def __init__(self, wall: dict[str, float] | None = None) -> None:
         self.sent: list[bytes] = []
+        self.at: list[float] = []
+        self.wall = wall or {"t": 0.0}
 
     def publish(self, msg) -> None:
         self.sent.append(msg)
+        self.at.append(self.wall["t"])
 
 
 class _Clock:
-    """Stands in for the node's clock: the wall time the test sets."""
+    """Stands in for the node's clock: the wall time the test sets, moved on by ``tick`` s at every reading."""
 
     def __init__(self, wall: dict[str, float]) -> None:
         self.wall = wall
@@ -45,24 +48,36 @@ class _Clock:
 
     @property
     def nanoseconds(self) -> int:
+        self.wall["t"] += self.wall.get("tick", 0.0)  # a busy wait on this clock ends
         return int(self.wall["t"] * 1e9)
 
 
 def _fly(
-    *, ahead: bool, delay_s: float, weather: tuple[str, ...] = ()
-) -> tuple[np.ndarray, list[bytes], list[bytes], int, int, int]:
-    """(final state, measurements, surfaces, segments taken from what was integrated ahead, measurements
-    prepared, sampling callbacks counted late)."""
+    *,
+    ahead: bool,
+    delay_s: float,
+    weather: tuple[str, ...] = (),
+    timer_offset_s: float = 1e-4,
+    wake_lead_s: float = 5e-4,
+    clock_tick_s: float = 0.0,
+) -> tuple[np.ndarray, _Capture, list[bytes], int, int, int]:
+    """(final state, the measurements sent, surfaces, segments taken from what was integrated ahead,
+    measurements prepared, sampling callbacks counted late).
+
+    The sampling timer calls ``timer_offset_s`` after each frame boundary (negative: before it).
+    """
     from afti_fcs.nodes.plant_node import PlantNode
 
     params = ["flight_condition:=0.9M", "maneuver:=g_command", "mode:=realtime", f"computation_delay_s:={delay_s}",
-              "duration_s:=2.0", "use_failure_injector:=false", *weather]  # fmt: skip
+              "duration_s:=2.0", "use_failure_injector:=false", f"realtime_wake_lead_s:={wake_lead_s}",
+              *weather]  # fmt: skip
     args = ["--ros-args", *[arg for p in params for arg in ("-p", p)]]
     rclpy.init(args=args)
     node = None
     try:
         node = PlantNode()
-        measurement, surfaces = _Capture(), _Capture()
+        wall = {"t": 0.0, "tick": 0.0}
+        measurement, surfaces = _Capture(wall), _Capture()
         node.measurement_pub, node.surfaces_pub = measurement, surfaces
         node.state_pub, node.clock_pub = _Capture(), _Capture()
         node.started, node.run_start_ns = True, 0
@@ -78,13 +93,13 @@ def _fly(
             node._ahead_matches = counted
         else:
             node._integrate_ahead = lambda: None
-        wall = {"t": 0.0}
         node._wall_run_time_s = lambda: wall["t"]
         node.get_clock = lambda: _Clock(wall)
         rng = np.random.default_rng(7)
         for k in range(1, 80):
-            wall["t"] = k * T + 1e-4  # the timer, a little late
+            wall["t"], wall["tick"] = k * T + timer_offset_s, clock_tick_s  # the timer
             node._realtime_sample()
+            wall["tick"] = 0.0
             if k == 40:  # the right tail floats free between two frames
                 wall["t"] = k * T + 7e-3
                 node._on_failure_event(FailureEvent("right_tail_floating", k * T + 7e-3, "test").to_msg(0))
@@ -92,7 +107,7 @@ def _fly(
             # Large commands: the flaperon and tail rate limits act (RK45 steps inside the plant).
             command = np.radians(rng.uniform(-15, 15, size=7))
             node._on_command(joint_state(k * T_NS, SURFACE_NAMES, command))
-        return node.x.copy(), measurement.sent, surfaces.sent, len(hits), node.prepared_measurements, node.late_samples
+        return node.x.copy(), measurement, surfaces.sent, len(hits), node.prepared_measurements, node.late_samples
     finally:
         if node is not None:
             node.destroy_node()
@@ -106,8 +121,9 @@ def _fly(
     ids=["frame", "12ms", "frame-turbulence-noise"],
 )
 def test_integrating_ahead_is_bit_for_bit_the_same(ros_environ, delay_s, weather):
-    x_ahead, meas_ahead, surf_ahead, used, prepared, late = _fly(ahead=True, delay_s=delay_s, weather=weather)
-    x_plain, meas_plain, surf_plain, none, unprepared, _ = _fly(ahead=False, delay_s=delay_s, weather=weather)
+    x_ahead, sent_ahead, surf_ahead, used, prepared, late = _fly(ahead=True, delay_s=delay_s, weather=weather)
+    x_plain, sent_plain, surf_plain, none, unprepared, _ = _fly(ahead=False, delay_s=delay_s, weather=weather)
+    meas_ahead, meas_plain = sent_ahead.sent, sent_plain.sent
     assert late == 0  # every callback 0.1 ms after its frame
     # Every frame but the one with the failure came from the segments integrated ahead (2 per frame if d < T),
     # and its measurement was made then, sent first thing at the frame (the gust and noise of its sample).
@@ -121,3 +137,19 @@ def test_integrating_ahead_is_bit_for_bit_the_same(ros_environ, delay_s, weather
     last = deserialize_message(surf_ahead[-1], JointState)
     assert np.isnan(last.position[SURFACE_NAMES.index("right_tail")])
     assert np.all(np.isfinite(x_ahead)) and np.abs(x_ahead).max() > 0.0
+
+
+@pytest.mark.graph  # a node in this process: on the test's own domain
+def test_an_early_timer_call_waits_for_its_frame_boundary(ros_environ):
+    """realtime_wake_lead_s: a sampling call 0.3 ms early waits out the lead and sends the frame's measurement
+    at the boundary, the same bytes as a call 0.1 ms late; without the lead it would send it early."""
+    on_time = _fly(ahead=True, delay_s=T)
+    early = _fly(ahead=True, delay_s=T, timer_offset_s=-3e-4, clock_tick_s=1e-5)
+    assert early[1].sent == on_time[1].sent  # every stamp and value
+    boundaries = T * np.arange(1, 80)
+    sent_at = np.array(early[1].at)
+    # At the boundary, to the clock's 10 us step: not before it (the controller would answer early) nor late.
+    assert np.all(sent_at >= boundaries - 1e-9) and np.all(sent_at < boundaries + 2e-5)
+    assert early[5] == 0  # none counted late
+    no_lead = _fly(ahead=True, delay_s=T, timer_offset_s=-3e-4, wake_lead_s=0.0)
+    assert np.all(np.array(no_lead[1].at) < boundaries)  # the check above can fail

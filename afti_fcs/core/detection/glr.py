@@ -81,10 +81,11 @@ from afti_fcs.core.detection.base import Candidate, DetectionMethod, FailureDete
 from afti_fcs.core.detection.hypotheses import HEALTHY, HypothesisModel
 from afti_fcs.core.detection.kalman import FilterBank
 from afti_fcs.core.errors import ConfigError
-from afti_fcs.core.failures import FailureKind, FailureMode
+from afti_fcs.core.failures import FailureKind, FailureMode, floating
 
 EFFECTIVENESS_RANGE = (0.01, 0.99)
-"""An estimated effectiveness is kept inside this range: a partial failure's is in (0, 1)."""
+"""An estimated effectiveness is kept inside this range: a partial failure's is in (0, 1); below it the
+surface is declared floating, above it the estimate is held at its top."""
 
 
 @dataclass(frozen=True)
@@ -257,11 +258,19 @@ class GLRDetector(FailureDetector):
         return float(np.clip(self._a[index, slot] * self._unit[index] / b, 0.0, 1.0))
 
     def _declare(self, best: int, g: np.ndarray) -> tuple[int, float, FailureMode | None]:
-        """The declaration of failure ``best``: a partial one with its estimated effectiveness."""
+        """The declaration of failure ``best``: a partial one with its estimated effectiveness.
+
+        An estimate below the range's 1 % is the surface floating: with e = 0 the two are one model
+        (the surface's contributions gone, its actuator's state kept), so the detection names it so.
+        """
         loss = self.estimated_loss(best)
         failure = None
         if loss is not None:
-            failure = self.failures[best].with_effectiveness(float(np.clip(1.0 - loss, *EFFECTIVENESS_RANGE)))
+            effectiveness = 1.0 - loss
+            if effectiveness < EFFECTIVENESS_RANGE[0]:
+                failure = floating(self.failures[best].surface)
+            else:
+                failure = self.failures[best].with_effectiveness(min(effectiveness, EFFECTIVENESS_RANGE[1]))
         return best, _posterior(g, best), failure
 
     def _decide(self, g: np.ndarray) -> tuple[int, float, FailureMode | None] | None:

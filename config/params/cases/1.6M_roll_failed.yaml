@@ -21,6 +21,7 @@
     actuator_order: second
     integration: auto
     realtime_sample_s: 0.02
+    realtime_wake_lead_s: 0.0005
     command_timeout_s: 0.2
     timeout_action: neutral
     lockstep_wait_s: 5.0
