@@ -112,8 +112,8 @@ def pingpong(executor: str, count: int, period_s: float = 0.0) -> dict[str, floa
         rtt = []
         next_ping = time.perf_counter()
         for i in range(count + 50):  # the first 50 warm up
-            if period_s:
-                next_ping += period_s
+            if period_s:  # the next period's start; after a stall, a period from now (not back to back)
+                next_ping = max(next_ping + period_s, time.perf_counter())
                 time.sleep(max(0.0, next_ping - time.perf_counter()))
             n, t0 = len(got), time.perf_counter_ns()
             pub.publish(msg)

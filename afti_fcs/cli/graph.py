@@ -11,6 +11,7 @@ import sys
 from pathlib import Path
 
 from afti_fcs.cli.arguments import number
+from afti_fcs.core.errors import ConfigError
 
 _seconds = number(above=0.0, maximum=3600.0, noun="a number of seconds")
 _count = number(integer=True, minimum=0)
@@ -19,6 +20,8 @@ _port = number(integer=True, minimum=0, maximum=65535, noun="a port number")
 
 def cmd_demo(args: argparse.Namespace) -> int:
     """Fly the failure-reconfiguration demo through the node graph."""
+    if args.surface_sensors and not args.detect:
+        raise ConfigError("--surface-sensors goes with --detect (the detector reads them)")
     from afti_fcs.graph.demo import run_crash_demo, run_demo, run_detect_demo, run_stick_demo
 
     if args.controller_crash:
@@ -26,7 +29,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
     if args.stick:
         return run_stick_demo(Path(args.out))
     if args.detect:
-        return run_detect_demo(Path(args.out), realtime=args.realtime)
+        return run_detect_demo(Path(args.out), realtime=args.realtime, surface_sensors=args.surface_sensors)
     return run_demo(Path(args.out), realtime=args.realtime)
 
 
@@ -79,16 +82,23 @@ def add_parsers(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("demo", help="failure-reconfiguration demo: the node graph, recorded to MCAP, compared")
     p.add_argument("--out", default="out/demo", help="output directory")
     p.add_argument("--realtime", action="store_true", help="wall clock instead of lockstep")
-    p.add_argument("--stick", action="store_true", help="Race's blended stick (stick_node), healthy and failed tail")
-    p.add_argument(
+    scenario = p.add_mutually_exclusive_group()  # one demo at a time: a second flag would be dropped
+    scenario.add_argument("--stick", action="store_true",
+                          help="Race's blended stick (stick_node), healthy and failed tail")  # fmt: skip
+    scenario.add_argument(
         "--detect",
         action="store_true",
         help="the headline failure found by fdi_node in turbulence and sensor noise, the controller "
         "reconfiguring on its word, beside the oracle-injected run",
     )
-    p.add_argument("--controller-crash", action="store_true",
-                   help="a hot-standby controller beside the primary, which is killed 1 s after the failure; "
-                        "compared with the uninterrupted run")  # fmt: skip
+    scenario.add_argument("--controller-crash", action="store_true",
+                          help="a hot-standby controller beside the primary, which is killed 1 s after the "
+                               "failure; compared with the uninterrupted run")  # fmt: skip
+    p.add_argument(
+        "--surface-sensors",
+        action="store_true",
+        help="with --detect: the aircraft has surface position sensors and the detector reads them",
+    )
     p.set_defaults(func=cmd_demo)
 
     p = sub.add_parser("params", help="regenerate the ROS 2 params files from the node specs and case tables")

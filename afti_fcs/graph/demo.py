@@ -567,9 +567,10 @@ def run_crash_demo(out: Path, *, realtime: bool = False, echo=print) -> int:
     return 0
 
 
-def detect_params_file(realtime: bool) -> Path:
-    """The params file of the detection demo."""
-    name = f"g_command_failure_detect_{'realtime' if realtime else 'lockstep'}.yaml"
+def detect_params_file(realtime: bool, surface_sensors: bool = False) -> Path:
+    """The params file of the detection demo (on an aircraft with surface position sensors if asked)."""
+    sensors = "surface_sensors_" if surface_sensors else ""
+    name = f"g_command_failure_detect_{sensors}{'realtime' if realtime else 'lockstep'}.yaml"
     path = config_dir() / "params" / "demo" / name
     if not path.is_file():
         raise AftiError(f"demo params file not found: {path}")
@@ -602,10 +603,12 @@ def _detect_row(run, failure_type: str) -> dict[str, object]:
     }
 
 
-def run_detect_demo(out: Path, *, realtime: bool = False, echo=print) -> int:
+def run_detect_demo(out: Path, *, realtime: bool = False, surface_sensors: bool = False, echo=print) -> int:
     """The headline case with the detector in the loop, beside the oracle-injected run; recorded and compared.
 
-    Flies config/params/demo/g_command_failure_detect_<mode>.yaml twice through the
+    Flies config/params/demo/g_command_failure_detect_<mode>.yaml (with ``surface_sensors``:
+    g_command_failure_detect_surface_sensors_<mode>.yaml, the detector also reading the
+    surface position sensors) twice through the
     node graph with ``fdi_node``: the controller reconfiguring on the detector's
     word, then on the injector's (the oracle, 0.1 s after the failure), both in
     the same turbulence and sensor noise; lockstep also flies the batch simulator
@@ -618,11 +621,13 @@ def run_detect_demo(out: Path, *, realtime: bool = False, echo=print) -> int:
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    params = detect_params_file(realtime)
+    params = detect_params_file(realtime, surface_sensors)
     plant, controller, injector = scenario_parameters(params)
     mode = "realtime" if realtime else "lockstep"
+    flown_as = f"{mode}, surface sensors" if surface_sensors else mode
     failure_type = injector["failure_type"]
-    echo(f"afti-fcs demo --detect ({mode}): {params.name}, ROS_DOMAIN_ID={os.environ.get('ROS_DOMAIN_ID', '0')}")
+    echo(f"afti-fcs demo --detect ({flown_as}): {params.name}, "
+         f"ROS_DOMAIN_ID={os.environ.get('ROS_DOMAIN_ID', '0')}")  # fmt: skip
     flown = {}
     for who in ("detector", "injector"):
         stem = f"{mode}_{who}"
@@ -641,11 +646,12 @@ def run_detect_demo(out: Path, *, realtime: bool = False, echo=print) -> int:
         "failure_type": failure_type,
         "turbulence": plant["turbulence"],
         "sensor_noise": plant["sensor_noise"],
+        "surface_sensors": _is_on(plant.get("surface_sensors", False)),
         "disturbance_seed": plant["disturbance_seed"],
         "detector": rows[0],
         "oracle": rows[1],
     }
-    lines = [f"# afti_fcs failure-detection demo ({mode})", "", f"Scenario: `{params}`", "",
+    lines = [f"# afti_fcs failure-detection demo ({flown_as})", "", f"Scenario: `{params}`", "",
              "| run | detected | latency (s) | swap (s) | peak A_np error (g) | peak surface (of its limit) |",
              "|---|---|---|---|---|---|"]  # fmt: skip
     for r in rows:

@@ -55,8 +55,9 @@ SUBSCRIBERS: dict[str, tuple[str, ...]] = {
 STANDBY_READS: tuple[str, ...] = (topics.ACTUATOR_COMMAND.name,)
 """What controller_node reads only as ``controller_standby`` (the primary's command): named in its box, no edge."""
 
-EXTRA_PUBLISHERS: dict[str, tuple[str, ...]] = {topics.READY.name: (topics.RECORDER_NODE,)}
-"""Publishers besides the Topic's own: the recorder says on /afti/ready that each topic it awaits has a publisher."""
+EXTRA_PUBLISHERS: dict[str, tuple[str, ...]] = {topics.READY.name: (topics.RECORDER_NODE, topics.FDI_NODE)}
+"""Publishers besides the Topic's own: the recorder says on /afti/ready that each topic it awaits has a
+publisher, fdi_node that each of its inputs has."""
 
 CRITICAL_PATH: tuple[tuple[str, str, str], ...] = (
     (topics.PLANT_NODE, topics.CONTROLLER_NODE, topics.MEASUREMENT.name),

@@ -129,9 +129,11 @@ def case_file_name(case: Case) -> str:
 
 
 REALTIME_COMPUTATION_DELAY_S = 0.02
+"""Real-time demo: the computation delay d = T of a frame-synchronous flight computer (s)."""
 REALTIME_PRIORITY = 50
 """SCHED_FIFO priority of the real-time demo's plant and controller (ros2_control's default for its loop)."""
-"""Real-time demo: the computation delay d = T of a frame-synchronous flight computer (s)."""
+FDI_REALTIME_PRIORITY = 40
+"""SCHED_FIFO priority of the real-time detection demo's fdi_node: below the loop's (see detect_parameters)."""
 
 
 def demo_parameters(mode: str = "lockstep") -> dict[str, dict[str, Any]]:
@@ -195,7 +197,10 @@ def detect_parameters(mode: str = "lockstep") -> dict[str, dict[str, Any]]:
     fdi = {**common, "flight_condition": "0.9M", "maneuver": "g_command", "limits": plant["limits"],
            "computation_delay_s": params[topics.CONTROLLER_NODE]["computation_delay_s"]}  # fmt: skip
     if mode == "realtime":
-        fdi["realtime_priority"] = REALTIME_PRIORITY
+        # Below the loop's, as a flight computer runs its monitors below the control law: at the loop's
+        # own priority the detector reading surface sensors (its larger filter bank) took a core from the
+        # controller at start-up, and the command for 0.02 s came 12-22 ms after its instant (an overrun).
+        fdi["realtime_priority"] = FDI_REALTIME_PRIORITY
     params[topics.FDI_NODE] = spec_values(specs.FDI, fdi, derived={})
     return params
 
@@ -212,23 +217,29 @@ on the real-time demo's timing (computation_delay_s = T, the delay-tolerant desi
 }
 
 
-def detect_surface_sensors_parameters() -> dict[str, dict[str, Any]]:
-    """The lockstep detection demo on an aircraft with surface position sensors, read by the detector.
+def detect_surface_sensors_parameters(mode: str = "lockstep") -> dict[str, dict[str, Any]]:
+    """The detection demo on an aircraft with surface position sensors, read by the detector.
 
     :func:`detect_parameters` with ``surface_sensors: true`` on the plant (it publishes
     /afti/surface_sensors) and on fdi_node (it reads them).
     """
-    params = detect_parameters("lockstep")
+    params = detect_parameters(mode)
     for node in (topics.PLANT_NODE, topics.FDI_NODE):
         params[node]["surface_sensors"] = True
     return params
 
 
-DETECT_SURFACE_SENSORS_HEADER = """Failure-detection demo with surface position sensors (lockstep): the detection
+DETECT_SURFACE_SENSORS_HEADER = {
+    "lockstep": """Failure-detection demo with surface position sensors (lockstep): the detection
 demo of g_command_failure_detect_lockstep.yaml (0.9M/20,000 ft, 9 g, limits on, right tail floats free at t = 2 s,
 moderate turbulence, tactical-IMU noise, seed 1) on an aircraft with position sensors on its six surfaces
 (surface_sensors: true): the plant publishes what they read (/afti/surface_sensors, with the profile's surfaces
-noise) and fdi_node reads them beside the measurement and the commands. test/nodes/test_fdi_node.py flies it."""
+noise) and fdi_node reads them beside the measurement and the commands.
+`afti-fcs demo --detect --surface-sensors` flies it; test/nodes/test_fdi_node.py too.""",
+    "realtime": """Failure-detection demo with surface position sensors (real time): the detection demo of
+g_command_failure_detect_surface_sensors_lockstep.yaml on the real-time demo's timing (computation_delay_s = T,
+the delay-tolerant design, SCHED_FIFO). `afti-fcs demo --detect --surface-sensors --realtime` flies it.""",
+}
 
 
 STICK_HEADER = """Blended-stick demo (lockstep): Race's (1978) blending applied to the AFTI/F-16 at 0.9M/20,000 ft.
@@ -283,9 +294,11 @@ def write_all(directory: Path) -> list[Path]:
         path = demo_dir / f"g_command_failure_detect_{mode}.yaml"
         path.write_text(_document(DETECT_HEADER[mode], detect_parameters(mode)), encoding="utf-8")
         written.append(path)
-    path = demo_dir / "g_command_failure_detect_surface_sensors_lockstep.yaml"
-    path.write_text(_document(DETECT_SURFACE_SENSORS_HEADER, detect_surface_sensors_parameters()), encoding="utf-8")
-    written.append(path)
+    for mode in ("lockstep", "realtime"):
+        path = demo_dir / f"g_command_failure_detect_surface_sensors_{mode}.yaml"
+        text = _document(DETECT_SURFACE_SENSORS_HEADER[mode], detect_surface_sensors_parameters(mode))
+        path.write_text(text, encoding="utf-8")
+        written.append(path)
     path = demo_dir / "stick_blend_0.9M.yaml"
     path.write_text(_document(STICK_HEADER, stick_parameters()), encoding="utf-8")
     return [*written, path]

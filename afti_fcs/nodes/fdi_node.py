@@ -22,6 +22,7 @@ the latched detection when it arrives.
 from __future__ import annotations
 
 import sys
+import time
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
@@ -42,12 +43,17 @@ from afti_fcs.nodes.base import AftiNode, Mode
 from afti_fcs.wire import topics
 from afti_fcs.wire.lockstep import sample_index
 from afti_fcs.wire.messages import MEASUREMENT_BOUNDS_SI, MEASUREMENT_NAMES, JointStateEncoder, read_vector, stamp_ns
-from afti_fcs.wire.records import DetectionRecord, EventKind, FdiStatus
+from afti_fcs.wire.records import DetectionRecord, EventKind, FdiStatus, Ready
 from afti_fcs.wire.startup import console_script
 
 N_Y = len(OUTPUT_NAMES)
 REALTIME_PENDING_SAMPLES = 50
 """Real time: samples of inputs kept while waiting for the rest of a sample (1 s at T = 0.02 s)."""
+
+SENSORS_UNMATCHED_S = 5.0
+"""Surface readings still without a publisher this long after start-up (s), the measurement's matched: say
+why (Fast DDS matches endpoints within a second here, or, after a missed discovery burst, at its next
+announcement 3 s later)."""
 
 SURFACE_SENSOR_BOUNDS = COMMAND_BOUNDS[:N_SURFACE_SENSORS]
 """Beyond these a /afti/surface_sensors reading is junk (rad): without the Table 3-1 limits a surface
@@ -84,13 +90,46 @@ class FdiNode(AftiNode):
         self.status_pub = self.create_publisher(DiagnosticArray, topics.FDI_STATUS.relative, topics.FDI_STATUS.qos)
         self.evidence_pub = self.create_publisher(JointState, topics.EVIDENCE.relative, topics.EVIDENCE.qos)
         qos = topics.LIVE_SAMPLE_QOS if self.mode is Mode.REALTIME else topics.MEASUREMENT.qos
-        self.subscribe(topics.MEASUREMENT, self._on_measurement, qos)
-        self.subscribe(topics.ACTUATOR_COMMAND, self._on_command, qos)
+        self.subscriptions_in = {
+            topics.MEASUREMENT.name: self.subscribe(topics.MEASUREMENT, self._on_measurement, qos),
+            topics.ACTUATOR_COMMAND.name: self.subscribe(topics.ACTUATOR_COMMAND, self._on_command, qos),
+        }
         if self.surface_sensors:
-            self.subscribe(topics.SURFACE_SENSORS, self._on_surface_sensors, qos)
+            sensors_sub = self.subscribe(topics.SURFACE_SENSORS, self._on_surface_sensors, qos)
+            self.subscriptions_in[topics.SURFACE_SENSORS.name] = sensors_sub
+        if self.run_start_sub is not None:  # real time: t = 0, which the sample indices count from
+            self.subscriptions_in[topics.RUN_START.name] = self.run_start_sub
+        # Like the controller: the plant starts the run once this node says its inputs are matched, so a
+        # real-time run does not fly its first samples past a detector still discovering them.
+        self.ready_pub = self.create_publisher(DiagnosticArray, topics.READY.relative, topics.READY.qos)
+        self._ready_since = time.monotonic()
+        self.ready_timer = self.create_wall_timer(0.02, self._announce_ready_when_matched)
         sensors = ", surface sensors" if self.surface_sensors else ""
         self.get_logger().info(
             f"{self.flight_condition} {self.maneuver}: detector {self.method}{sensors} ({self.mode.value})"
+        )
+
+    def _announce_ready_when_matched(self) -> None:
+        """Once every input has a matched publisher, say so on /afti/ready (the plant waits for it).
+
+        Surface readings unmatched for :data:`SENSORS_UNMATCHED_S` are most likely a plant without its
+        ``surface_sensors``: the run would never start, so say which parameter.
+        """
+        unmatched = [name for name, sub in self.subscriptions_in.items() if sub.get_publisher_count() < 1]
+        if unmatched:
+            waited_s = time.monotonic() - self._ready_since
+            if topics.SURFACE_SENSORS.name in unmatched and topics.MEASUREMENT.name not in unmatched:
+                if waited_s > SENSORS_UNMATCHED_S:
+                    self._no_surface_readings(f"has no publisher after {SENSORS_UNMATCHED_S:.0f} s")
+            return
+        self.ready_timer.cancel()
+        self.ready_pub.publish(Ready(self.get_name(), tuple(self.subscriptions_in)).to_msg(self.now_ns()))
+
+    def _no_surface_readings(self, what: str) -> None:
+        self.get_logger().error(
+            f"{topics.SURFACE_SENSORS.name} {what}: plant_node publishes it only with surface_sensors true; "
+            f"set plant_node's surface_sensors true or {self.get_name()}'s false",
+            throttle_duration_sec=5.0,
         )
 
     def _value(self, name: str):
@@ -165,11 +204,7 @@ class FdiNode(AftiNode):
         ):
             # Sample k's measurement and command are in, the next measurement too, and not one reading ever came:
             # the plant is not sending them (in lockstep the run waits here for ever).
-            self.get_logger().error(
-                f"no {topics.SURFACE_SENSORS.name} reading for sample {k}: the plant publishes them only "
-                "with its surface_sensors true; set it, or this node's surface_sensors false",
-                throttle_duration_sec=5.0,
-            )
+            self._no_surface_readings(f"has no reading for sample {k}")
         if self.mode is Mode.REALTIME:
             # Real time: inputs that never complete a sample must not pile up (a second's worth is kept).
             newest = max((j for pending in self.inputs for j in pending), default=k)

@@ -60,6 +60,7 @@ would.
 from __future__ import annotations
 
 import sys
+import time
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
@@ -119,15 +120,21 @@ GATE_NAMES = GateNames(
     controller=topics.CONTROLLER_NODE,
     tick_nodes=topics.TICK_NODES,
     recorder=topics.RECORDER_NODE,
+    announcing=(topics.FDI_NODE,),
 )
 
 
+WAKE_WAIT_MARGIN_S = 0.001
+"""Real time: the wait for a frame boundary ends this long after the lead at the latest (s)."""
+
+
 def frame_sampled(now_s: float, last_frame: int, sample_s: float) -> int:
-    """Real time, d > 0: the frame boundary a sampling call at run time ``now_s`` (s) samples.
+    """Real time, d > 0: the frame a sampling call for run time ``now_s`` (s) samples.
 
     The boundary passed last, but never one sampled already: a call that
-    comes a little early (clock rounding) takes the next frame, a late one
-    (more than a period) the latest boundary, skipping those it missed.
+    comes a little early takes the next frame (the caller decides whether it
+    is near enough to wait for), a late one (more than a period) the latest
+    boundary, skipping those it missed.
     """
     return max(last_frame + 1, int(now_s / sample_s + 1e-9))
 
@@ -149,6 +156,11 @@ class PlantNode(AftiNode):
         integration = self.parameter("integration")
         self.sample_s = self.parameter("realtime_sample_s", default=self.period_s)
         self.wake_lead_s = self.parameter("realtime_wake_lead_s")
+        if self.mode is Mode.REALTIME and self.wake_lead_s >= 0.5 * self.sample_s:
+            raise ConfigError(
+                f"parameter 'realtime_wake_lead_s' ({self.wake_lead_s} s) must be below half of "
+                f"realtime_sample_s ({self.sample_s} s)"
+            )
         command_timeout_s = self.parameter("command_timeout_s", on_change=self._set_command_timeout)
         timeout_action = self.parameter("timeout_action", on_change=self._set_timeout_action)
         self.lockstep_wait_s = self.parameter("lockstep_wait_s")
@@ -212,6 +224,8 @@ class PlantNode(AftiNode):
         self._sample_due_s = 0.0  # real time: run time the last sampling callback was due at
         self.k = 0  # real time: samples taken
         self.frame = 0  # real time, d > 0: index of the last frame boundary sampled
+        self.skipped_calls = 0  # real time, d > 0: sampling calls queued behind a late one, whose frame was ahead
+        self._monotonic = time.monotonic  # the wait for a frame boundary gives up by it (a test may set it)
         # Real time, d > 0: segments (t0, t1, x at t0, command, x at t1) integrated ahead of the next sample.
         self._ahead: list[tuple[float, float, np.ndarray, np.ndarray, np.ndarray]] = []
         # Real time, d > 0: (frame time, state there, CDR bytes) of the next frame's measurement, made
@@ -678,37 +692,42 @@ class PlantNode(AftiNode):
         """The period run time ``t_s`` falls in (its start counts as in it)."""
         return int(np.floor(t_s / self.period_s + 1e-9))
 
-    def _sample_instant(self, now: float) -> float:
-        """Real time: the run time of this sample: the wall instant (d = 0), or the frame boundary passed last."""
-        if self.schedule is None:
-            return now
-        frame = frame_sampled(now, self.frame, self.sample_s)
-        self.frame = frame
-        return frame * self.sample_s
-
-    def _wait_for_frame(self, now: float) -> float:
-        """Real time, d > 0: wait (busy) for the frame boundary this early timer call is for; the run time then.
+    def _wait_for_frame(self, frame: int) -> float:
+        """Real time, d > 0: wait (busy) for the boundary of ``frame``, this early timer call's; the run time then.
 
         The timer wakes ``realtime_wake_lead_s`` early because its wake-up is
-        late by a variable 0.1-0.5 ms here; waiting out at most the lead on the
-        clock puts the measurement out at the boundary, as a flight computer's
-        frame clock would. Nothing else is due then: the frame's command came
-        long before and the next one answers this measurement.
+        late by a variable 0.1-0.5 ms here; waiting out the rest on the clock
+        puts the measurement out at the boundary, as a flight computer's frame
+        clock would. Nothing else is due then: the frame's command came long
+        before and the next one answers this measurement. The wait ends after
+        the lead and :data:`WAKE_WAIT_MARGIN_S` by the monotonic clock at the
+        latest, so a system clock that was stepped back cannot hold it.
         """
-        boundary_ns = self.run_start_ns + round(frame_sampled(now + self.wake_lead_s, self.frame, self.sample_s)
-                                                * self.sample_s * 1e9)  # fmt: skip
+        boundary_ns = self.run_start_ns + round(frame * self.sample_s * 1e9)
         clock = self.get_clock()
-        while clock.now().nanoseconds < boundary_ns:
+        give_up = self._monotonic() + self.wake_lead_s + WAKE_WAIT_MARGIN_S
+        while clock.now().nanoseconds < boundary_ns and self._monotonic() < give_up:
             pass
         return self._wall_run_time_s()
 
     def _realtime_sample(self) -> None:
         """Sample the aircraft and publish: the measurement first, the controller waits for it."""
         now = self._wall_run_time_s()
-        if self.schedule is not None and self.wake_lead_s > 0.0:
-            now = self._wait_for_frame(now)
+        if self.schedule is None:
+            t = now  # d = 0: the wall instant
+        else:
+            frame = frame_sampled(now + self.wake_lead_s, self.frame, self.sample_s)
+            ahead_s = frame * self.sample_s - now
+            if ahead_s > self.wake_lead_s + WAKE_WAIT_MARGIN_S:
+                # Queued behind a call held more than a period (the boundary it sampled late was this
+                # call's): its frame is still a period away. The timer's next call takes it.
+                self.skipped_calls += 1
+                return
+            if self.wake_lead_s > 0.0 and ahead_s > 0.0:
+                now = self._wait_for_frame(frame)
+            self.frame = frame
+            t = frame * self.sample_s
         end = None if self.n_samples is None else self.n_samples * self.period_s
-        t = self._sample_instant(now)
         if end is not None:
             t = min(t, end)
         # the timer is due on the grid j T (its first call at T); one that comes half a period after its
@@ -753,6 +772,7 @@ class PlantNode(AftiNode):
             "rejected_messages": self.rejected,
             "controller_silent": self.timeout.timed_out,
             "late_samples": self.late_samples,
+            "skipped_sampling_calls": self.skipped_calls,
             "computation_delay_s": self.computation_delay_s,
             "command_overruns": 0 if self.schedule is None else self.schedule.overruns,
         }

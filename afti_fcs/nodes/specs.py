@@ -225,7 +225,8 @@ PLANT = NodeParameters(
         ParameterSpec("realtime_wake_lead_s", P.DOUBLE, 0.0005,
                       "real time, computation_delay_s > 0: the sampling timer wakes this long before each frame "
                       "boundary and the node waits out the rest, so the measurement leaves at the boundary "
-                      "instead of a timer wake-up later (0: wake at the boundary)", unit="s", low=0.0, high=0.005),
+                      "instead of a timer wake-up later (0: wake at the boundary; below half of "
+                      "realtime_sample_s)", unit="s", low=0.0, high=0.005),
         ParameterSpec("command_timeout_s", P.DOUBLE, 0.2,
                       "hold the last command this long when the controller is silent", unit="s", low=0.0,
                       read_only=False),

@@ -2,8 +2,8 @@
 
 Before the plant publishes sample 0 (lockstep) or starts its clock (real
 time), the nodes named in ``wait_for_nodes`` must exist, their endpoints must
-have matched the plant's, and the controller must have said on /afti/ready
-that each of its own inputs has a publisher (Fast DDS can match two processes
+have matched the plant's, and the controller (and the detector, when awaited)
+must have said on /afti/ready that each of its own inputs has a publisher (Fast DDS can match two processes
 seconds apart, and a message sent before that is late or lost); so must the
 recorder, of the topics it was told to await (a command it heard 0.7 s late,
 as transient-local history, gave a real-time round trip p99 of 648 ms). The node takes
@@ -35,6 +35,9 @@ class GateNames:
         Nodes driven by the lockstep tick rather than by the measurement.
     recorder : str
         The recorder, whose readiness the plant awaits when it waits for it ('' : none).
+    announcing : tuple of str
+        Other nodes that say on /afti/ready that their inputs are matched (the detector),
+        awaited when the plant waits for them.
     """
 
     measurement: str
@@ -45,6 +48,7 @@ class GateNames:
     controller: str
     tick_nodes: tuple[str, ...]
     recorder: str = ""
+    announcing: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -163,6 +167,9 @@ class StartGate:
                 missing.append(f"{names.controller}'s inputs matched ({names.ready})")
         if names.recorder and names.recorder in self.wait_for_nodes and names.recorder not in view.ready_nodes:
             missing.append(f"{names.recorder}'s topics matched ({names.ready})")
+        for node in names.announcing:
+            if node in self.wait_for_nodes and node not in view.ready_nodes:
+                missing.append(f"{node}'s inputs matched ({names.ready})")
         if self.lockstep:
             if view.tick_subscribers < self.tick_listeners:
                 missing.append(f"{names.tick} subscribers")

@@ -278,9 +278,9 @@ RUN_START = Topic(
 )  # fmt: skip
 READY = Topic(
     "/afti/ready", DIAGNOSTIC_ARRAY, EVENTS_QOS, CONTROLLER_NODE,
-    "latched history: the controller says once that each of its inputs has a matched publisher, the recorder "
-    "that each topic it awaits has (status name: the node); the plant starts the run only then, so no input "
-    "is still being discovered at t = 0",
+    "latched history: the controller (and fdi_node) says once that each of its inputs has a matched publisher, "
+    "the recorder that each topic it awaits has (status name: the node); the plant starts the run only then, "
+    "so no input is still being discovered at t = 0",
     frame_id="afti_node_ready",
 )  # fmt: skip
 DIAGNOSTICS = Topic(

@@ -122,3 +122,36 @@ def test_huge_durations_and_gains_are_one_line(capsys):
         assert main(["blended", "--flight-condition", "1", "--k10", k10]) == 2
         err = capsys.readouterr().err.strip().splitlines()
         assert len(err) == 1 and "K10 (1/s) must be in [0.001, 10000] (Table V flies 0.1..100)" in err[0]
+
+
+def test_demo_surface_sensors_goes_with_detect(tmp_path, capsys):
+    """Only the detection demo has a reader of the surface sensors: elsewhere the flag is one line, exit 2."""
+    from afti_fcs.cli.main import main
+
+    assert main(["demo", "--surface-sensors", "--out", str(tmp_path)]) == 2
+    assert capsys.readouterr().err.strip() == (
+        "afti-fcs: error: --surface-sensors goes with --detect (the detector reads them)"
+    )
+    assert not any(tmp_path.iterdir())  # nothing flown
+
+
+def test_the_graph_modules_import_where_stderr_has_no_file_descriptor():
+    """A notebook's sys.stderr has no fileno: importing the nodes (through afti_fcs.graph.demo) once raised
+    io.UnsupportedOperation from faulthandler.register there (a subprocess: this one has imported them)."""
+    import subprocess
+    import sys
+
+    code = "import io, sys; sys.stderr = io.StringIO(); import afti_fcs.graph.demo; print('imported')"
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "imported"
+
+
+def test_demo_scenarios_are_one_at_a_time(tmp_path, capsys):
+    """--stick with --detect used to fly the stick demo and drop --detect without a word."""
+    import pytest
+
+    with pytest.raises(SystemExit) as exit_:
+        main(["demo", "--detect", "--stick", "--out", str(tmp_path)])
+    assert exit_.value.code == 2
+    assert "argument --stick: not allowed with argument --detect" in capsys.readouterr().err

@@ -308,6 +308,23 @@ def test_a_partial_failure_estimated_with_nothing_left_is_declared_floating(righ
     # The rule has a limit: a tail with 20 % left is still declared partial, at its estimate (test above).
 
 
+@pytest.mark.parametrize(
+    ("name", "surface_sensors", "declared"),
+    [("right_tail_partial", False, "right_tail_floating"), ("thrust_partial", False, "thrust_partial"),
+     ("right_tail_partial", True, "right_tail_partial")],
+    ids=["tail", "thrust-cannot-float", "with-surface-sensors"],
+)  # fmt: skip
+def test_where_nothing_left_is_not_floating_the_estimate_is_held_at_one_percent(name, surface_sensors, declared):
+    """The throttle has no floating failure; with surface sensors floating (reads trim) and partial (reads
+    its deflection) are two models. There the declaration stays partial, at the range's 1 %."""
+    detector = make_detector("glr", "0.9M", failures=[FAILURE_MODES[name]], surface_sensors=surface_sensors)
+    detector.estimated_loss = lambda index: 1.0  # everything lost
+    _, _, failure = detector._declare(0, np.array([50.0]))
+    assert failure.name == declared
+    if declared.endswith("_partial"):
+        assert failure.effectiveness == 0.01
+
+
 def test_the_fourth_order_actuators_of_eq_2_38_are_flown_by_the_actuator_model(design):
     """Eq. 2-38's actuators lag more than Eq. 2-39's: a detector must model the ones the aircraft has.
 

@@ -143,3 +143,19 @@ def test_the_recorder_records_the_surface_sensors_once_per_sample(tmp_path):
 def test_the_batch_twin_refuses_a_detector_reading_sensors_the_plant_does_not_publish():
     with pytest.raises(ConfigError, match="surface_sensors is false"):
         batch_result(SENSORS_FILE, "keep", plant_overrides={"surface_sensors": False})
+
+
+def test_a_detector_reading_surface_sensors_the_plant_does_not_publish_holds_the_start_and_says_why(tmp_path):
+    """fdi_node says on /afti/ready when its inputs are matched, and the plant waits for it: with the surface
+    readings never published the run does not start, the plant names fdi_node, fdi_node names the parameter."""
+    import domain_coordinator
+
+    overrides = {topics.PLANT_NODE: {"surface_sensors": "false", "startup_timeout_s": "15.0"}}
+    with domain_coordinator.domain_id() as domain:
+        run = fly(SENSORS_FILE, domain, tmp_path, overrides=overrides, nodes=(*topics.CONTROL_NODES, topics.FDI_NODE),
+                  timeout_s=60.0)  # fmt: skip
+    assert run.plant_returncode == 1
+    logs = {e.name: e.log.read_text(errors="replace") for e in run.exits}
+    assert "fdi_node's inputs matched (/afti/ready)" in logs[topics.PLANT_NODE]
+    assert "plant_node publishes it only with surface_sensors true" in logs[topics.FDI_NODE]
+    assert run.collector.count(topics.MEASUREMENT) == 0  # t = 0 never came

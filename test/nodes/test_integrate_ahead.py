@@ -60,11 +60,16 @@ def _fly(
     timer_offset_s: float = 1e-4,
     wake_lead_s: float = 5e-4,
     clock_tick_s: float = 0.0,
+    late_frame: int | None = None,
+    probe: dict | None = None,
 ) -> tuple[np.ndarray, _Capture, list[bytes], int, int, int]:
     """(final state, the measurements sent, surfaces, segments taken from what was integrated ahead,
     measurements prepared, sampling callbacks counted late).
 
-    The sampling timer calls ``timer_offset_s`` after each frame boundary (negative: before it).
+    The sampling timer calls ``timer_offset_s`` after each frame boundary (negative: before it); with
+    ``late_frame`` k its call for frame k comes 0.3 ms after frame k + 1's boundary, and a second one,
+    queued behind it, at once. ``probe`` gets the plant's skipped sampling calls and how often the
+    wait for a boundary read the monotonic clock (a fake one, 10 us on at every reading).
     """
     from afti_fcs.nodes.plant_node import PlantNode
 
@@ -95,10 +100,26 @@ def _fly(
             node._integrate_ahead = lambda: None
         node._wall_run_time_s = lambda: wall["t"]
         node.get_clock = lambda: _Clock(wall)
+        monotonic = {"t": 0.0, "reads": 0}
+
+        def fake_monotonic() -> float:
+            monotonic["t"] += 1e-5
+            monotonic["reads"] += 1
+            return monotonic["t"]
+
+        node._monotonic = fake_monotonic
         rng = np.random.default_rng(7)
-        for k in range(1, 80):
+        k = 0
+        while k < 79:
+            k += 1
             wall["t"], wall["tick"] = k * T + timer_offset_s, clock_tick_s  # the timer
-            node._realtime_sample()
+            if k == late_frame:
+                wall["t"], wall["tick"] = (k + 1) * T + 3e-4, 0.0
+                node._realtime_sample()  # samples frame k + 1, late; frame k is missed
+                node._realtime_sample()  # the call queued behind it
+                k += 1
+            else:
+                node._realtime_sample()
             wall["tick"] = 0.0
             if k == 40:  # the right tail floats free between two frames
                 wall["t"] = k * T + 7e-3
@@ -107,6 +128,8 @@ def _fly(
             # Large commands: the flaperon and tail rate limits act (RK45 steps inside the plant).
             command = np.radians(rng.uniform(-15, 15, size=7))
             node._on_command(joint_state(k * T_NS, SURFACE_NAMES, command))
+        if probe is not None:
+            probe.update(skipped=node.skipped_calls, monotonic_reads=monotonic["reads"])
         return node.x.copy(), measurement, surfaces.sent, len(hits), node.prepared_measurements, node.late_samples
     finally:
         if node is not None:
@@ -153,3 +176,34 @@ def test_an_early_timer_call_waits_for_its_frame_boundary(ros_environ):
     assert early[5] == 0  # none counted late
     no_lead = _fly(ahead=True, delay_s=T, timer_offset_s=-3e-4, wake_lead_s=0.0)
     assert np.all(np.array(no_lead[1].at) < boundaries)  # the check above can fail
+
+
+@pytest.mark.graph  # a node in this process: on the test's own domain
+def test_the_wait_for_a_frame_boundary_ends_if_the_clock_does_not_get_there(ros_environ):
+    """A system clock that stands still (or was stepped back) must not hold the sample: the wait ends after
+    the lead and a margin by the monotonic clock, and the frame is sampled anyway."""
+    from afti_fcs.nodes.plant_node import WAKE_WAIT_MARGIN_S
+
+    probe: dict = {}
+    stuck = _fly(ahead=True, delay_s=T, timer_offset_s=-3e-4, clock_tick_s=0.0, probe=probe)
+    assert len(stuck[1].sent) == 79
+    # each of the 79 waits gave up after (lead + margin) / 10 us readings of the fake monotonic clock
+    per_wait = (5e-4 + WAKE_WAIT_MARGIN_S) / 1e-5
+    assert 79 * (per_wait - 2) <= probe["monotonic_reads"] <= 79 * (per_wait + 2)
+
+
+@pytest.mark.graph  # a node in this process: on the test's own domain
+def test_a_call_queued_behind_a_late_one_is_skipped_not_waited_on(ros_environ):
+    """A sampling call held more than a period samples the boundary it comes after (missing one frame); the
+    call queued behind it would be a period early for the next frame: skipped, no wait, nothing sent early."""
+    probe: dict = {}
+    late = _fly(ahead=True, delay_s=T, late_frame=40, probe=probe)
+    sent = late[1]
+    assert probe["skipped"] == 1 and late[5] == 1  # the one queued call; the one late sample
+    headers = [deserialize_message(m, JointState).header.stamp for m in sent.sent]
+    stamps = np.array([h.sec + h.nanosec * 1e-9 for h in headers])
+    expected = T * np.array([k for k in range(1, 80) if k != 40])  # frame 40 missed
+    np.testing.assert_allclose(stamps, expected, atol=1e-9)
+    assert np.all(np.array(sent.at) >= stamps - 1e-9)  # no measurement before its instant
+    # no wait went past its boundary: only the 78 on-time calls read the clock, 0.4 ms of readings each at most
+    assert probe["monotonic_reads"] <= 78 * (5e-4 / 1e-5 + 2)

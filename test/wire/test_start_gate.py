@@ -159,3 +159,18 @@ def test_an_awaited_recorder_must_say_its_topics_are_matched():
     assert gate.check(_all_up(**up, ready_nodes=frozenset({"controller_node", "recorder_node"}))).go
     # not awaited: not needed
     assert _gate().check(_all_up()).go
+
+
+def test_an_awaited_detector_must_say_its_inputs_are_matched():
+    """fdi_node reads the measurement, the command and (surface_sensors) the surface readings: a real-time run
+    that started while it was still discovering them would fly its first samples past the detector."""
+    names = replace(NAMES, announcing=("fdi_node",))
+    wait = (*DEFAULT_WAIT, "fdi_node")
+    gate = StartGate(wait, lockstep=False, awaits_failure_status=False, timeout_s=TIMEOUT_S, names=names,
+                     monotonic=FakeClock())  # fmt: skip
+    up = dict(nodes=frozenset({"plant_node", *wait}), measurement_subscribers=2)
+    assert gate.missing(_all_up(**up)) == ["fdi_node's inputs matched (/afti/ready)"]
+    assert gate.check(_all_up(**up, ready_nodes=frozenset({"controller_node", "fdi_node"}))).go
+    # a detector the plant does not wait for is not awaited
+    assert StartGate(DEFAULT_WAIT, lockstep=False, awaits_failure_status=False, timeout_s=TIMEOUT_S, names=names,
+                     monotonic=FakeClock()).check(_all_up()).go  # fmt: skip

@@ -81,7 +81,8 @@ from afti_fcs.core.detection.base import Candidate, DetectionMethod, FailureDete
 from afti_fcs.core.detection.hypotheses import HEALTHY, HypothesisModel
 from afti_fcs.core.detection.kalman import FilterBank
 from afti_fcs.core.errors import ConfigError
-from afti_fcs.core.failures import FailureKind, FailureMode, floating
+from afti_fcs.core.failures import FAILURE_MODES, FailureKind, FailureMode, floating
+from afti_fcs.core.indices import Surface
 
 EFFECTIVENESS_RANGE = (0.01, 0.99)
 """An estimated effectiveness is kept inside this range: a partial failure's is in (0, 1); below it the
@@ -260,17 +261,21 @@ class GLRDetector(FailureDetector):
     def _declare(self, best: int, g: np.ndarray) -> tuple[int, float, FailureMode | None]:
         """The declaration of failure ``best``: a partial one with its estimated effectiveness.
 
-        An estimate below the range's 1 % is the surface floating: with e = 0 the two are one model
-        (the surface's contributions gone, its actuator's state kept), so the detection names it so.
+        Without surface sensors an estimate below the range's 1 % is the surface floating: at e = 0
+        the two are one model (the surface's contributions gone, its actuator's state kept), so the
+        detection names it so, where the surface can float (thrust cannot). With the sensors they
+        differ (a floating surface reads its trim, a partial one its deflection): the estimate is held
+        at 1 %.
         """
         loss = self.estimated_loss(best)
         failure = None
         if loss is not None:
-            effectiveness = 1.0 - loss
-            if effectiveness < EFFECTIVENESS_RANGE[0]:
-                failure = floating(self.failures[best].surface)
+            effectiveness = float(np.clip(1.0 - loss, *EFFECTIVENESS_RANGE))
+            surface = self.failures[best].surface
+            if 1.0 - loss < EFFECTIVENESS_RANGE[0] and not self.surface_sensors and _can_float(surface):
+                failure = floating(surface)
             else:
-                failure = self.failures[best].with_effectiveness(min(effectiveness, EFFECTIVENESS_RANGE[1]))
+                failure = self.failures[best].with_effectiveness(effectiveness)
         return best, _posterior(g, best), failure
 
     def _decide(self, g: np.ndarray) -> tuple[int, float, FailureMode | None] | None:
@@ -293,6 +298,11 @@ class GLRDetector(FailureDetector):
         else:
             self._surface_held = 0
         return None
+
+
+def _can_float(surface: Surface) -> bool:
+    """Whether ``surface`` has a floating failure (the throttle has none)."""
+    return f"{surface.label}_floating" in FAILURE_MODES
 
 
 def _posterior(g: np.ndarray, best: int) -> float:

@@ -97,7 +97,7 @@
     mode: realtime
     executor: events
     sampling_time_s: 0.02
-    realtime_priority: 50
+    realtime_priority: 40
     flight_condition: 0.9M
     maneuver: g_command
     method: default

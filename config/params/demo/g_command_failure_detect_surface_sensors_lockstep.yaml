@@ -2,7 +2,8 @@
 # demo of g_command_failure_detect_lockstep.yaml (0.9M/20,000 ft, 9 g, limits on, right tail floats free at t = 2 s,
 # moderate turbulence, tactical-IMU noise, seed 1) on an aircraft with position sensors on its six surfaces
 # (surface_sensors: true): the plant publishes what they read (/afti/surface_sensors, with the profile's surfaces
-# noise) and fdi_node reads them beside the measurement and the commands. test/nodes/test_fdi_node.py flies it.
+# noise) and fdi_node reads them beside the measurement and the commands.
+# `afti-fcs demo --detect --surface-sensors` flies it; test/nodes/test_fdi_node.py too.
 /**/plant_node:
   ros__parameters:
     use_sim_time: true

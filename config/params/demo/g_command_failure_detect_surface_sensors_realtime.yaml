@@ -1,0 +1,109 @@
+# Failure-detection demo with surface position sensors (real time): the detection demo of
+# g_command_failure_detect_surface_sensors_lockstep.yaml on the real-time demo's timing (computation_delay_s = T,
+# the delay-tolerant design, SCHED_FIFO). `afti-fcs demo --detect --surface-sensors --realtime` flies it.
+/**/plant_node:
+  ros__parameters:
+    use_sim_time: false
+    mode: realtime
+    executor: events
+    sampling_time_s: 0.02
+    realtime_priority: 50
+    flight_condition: 0.9M
+    maneuver: g_command
+    initial_model: healthy
+    failure_type: right_tail_floating
+    failure_effectiveness: 0.5
+    cpu_wakeup_latency_us: 0
+    duration_s: 6.0
+    limits: true
+    actuator_order: second
+    integration: auto
+    realtime_sample_s: 0.02
+    realtime_wake_lead_s: 0.0005
+    command_timeout_s: 0.2
+    timeout_action: neutral
+    lockstep_wait_s: 5.0
+    lockstep_tick_samples: 10
+    lockstep_clock_samples: 5
+    startup_timeout_s: 60.0
+    wait_for_nodes: [controller_node, command_node, failure_injector_node, fdi_node]
+    lockstep_ack_every: 0
+    use_failure_injector: true
+    computation_delay_s: 0.02
+    turbulence: moderate
+    sensor_noise: default
+    disturbance_seed: 1
+    surface_sensors: true
+/**/controller_node:
+  ros__parameters:
+    use_sim_time: false
+    mode: realtime
+    executor: events
+    sampling_time_s: 0.02
+    realtime_priority: 50
+    flight_condition: 0.9M
+    maneuver: g_command
+    initial_model: healthy
+    failure_type: right_tail_floating
+    failure_effectiveness: 0.5
+    reconfigure: true
+    reconfigure_on: detector
+    detection_delay_s: 0.1
+    integrator_policy: keep
+    use_failure_injector: true
+    realtime_trigger: measurement
+    computation_delay_s: 0.02
+    delay_design: auto
+    healthy:
+      alpha_bar: 1.0
+      epsilon: 1.0
+      sigma: [2.0, 0.1, 2.35, 1.0, 2.3, 1.0]
+    failed:
+      alpha_bar: 1.0
+      epsilon: 1.0
+      sigma: [2.0, 0.1, 2.35, 1.0, 2.3, 1.0]
+    role: primary
+    takeover_after_s: 0.01
+    crash_at_s: -1.0
+/**/command_node:
+  ros__parameters:
+    use_sim_time: false
+    mode: realtime
+    executor: events
+    sampling_time_s: 0.02
+    realtime_priority: 0
+    flight_condition: 0.9M
+    maneuver: g_command
+    segments:
+      maneuvers: [g_command]
+      start_times_s: [0.0]
+      magnitudes: [0.0]
+      durations_s: [0.0]
+    pulse_convention: hold_between_ramps
+/**/failure_injector_node:
+  ros__parameters:
+    use_sim_time: false
+    mode: realtime
+    executor: events
+    sampling_time_s: 0.02
+    realtime_priority: 0
+    failure_type: right_tail_floating
+    failure_effectiveness: 0.5
+    failure_time_s: 2.0
+    lockstep_lead_samples: 50
+/**/fdi_node:
+  ros__parameters:
+    use_sim_time: false
+    mode: realtime
+    executor: events
+    sampling_time_s: 0.02
+    realtime_priority: 40
+    flight_condition: 0.9M
+    maneuver: g_command
+    method: default
+    sensor_noise: default
+    turbulence: moderate
+    limits: true
+    actuator_order: second
+    computation_delay_s: 0.02
+    surface_sensors: true
