@@ -45,7 +45,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/bench_reproduce.py
 	$(BIN)/python bench/bench_sweep.py
 
-# 10 min of real time per executor, then the lockstep speed (about 25 min in all).
+# 10 min of real time per executor, on the normal scheduler and with both cores hogged, then the lockstep speed (44 min in all here).
 bench-graph: $(STAMP)
 	$(BIN)/python bench/bench_graph.py
 
