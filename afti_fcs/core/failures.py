@@ -78,6 +78,11 @@ class FailureMode:
         """Whether the controller can still move this effector (only a partial failure leaves it so)."""
         return self.kind is FailureKind.PARTIAL
 
+    @property
+    def partial_effectiveness(self) -> float | None:
+        """The effectiveness a partial failure keeps; None for the other kinds (theirs is fixed by the kind)."""
+        return self.effectiveness if self.kind is FailureKind.PARTIAL else None
+
     def with_effectiveness(self, effectiveness: float) -> FailureMode:
         """The same partial failure with another ``effectiveness`` (fraction in (0, 1))."""
         if self.kind is not FailureKind.PARTIAL:

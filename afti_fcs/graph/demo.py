@@ -27,7 +27,6 @@ from afti_fcs.core.controller import IntegratorPolicy
 from afti_fcs.core.data_files import config_dir, load_yaml
 from afti_fcs.core.delay_design import case_gains, resolve_delay_design
 from afti_fcs.core.errors import AftiError, ConfigError
-from afti_fcs.core.failures import FailureKind
 from afti_fcs.core.indices import ModelKind
 from afti_fcs.core.runs import simulate_case
 from afti_fcs.core.simulation import SimulationOptions
@@ -243,7 +242,7 @@ def batch_result(params_file: Path, policy: str, *, plant_overrides: dict | None
         computation_delay_s=delay_s,
         failed_surface=mode.surface,
         failure_kind=mode.kind,
-        failure_effectiveness=mode.effectiveness if mode.kind is FailureKind.PARTIAL else None,
+        failure_effectiveness=mode.partial_effectiveness,
         disturbances=specs.plant_disturbances(plant.__getitem__),
     )
     twin = load_case(case.flight_condition, case.maneuver, ModelKind.FAILED)

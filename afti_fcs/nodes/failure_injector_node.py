@@ -30,7 +30,6 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
-from afti_fcs.core.failures import FailureKind
 from afti_fcs.core.simulation import FAILURE_TIME_EPS
 from afti_fcs.nodes import specs
 from afti_fcs.nodes.base import AftiNode, Mode
@@ -50,7 +49,7 @@ class FailureInjectorNode(AftiNode):
         super().__init__()
         self.failure = specs.failure_of(self.parameter)
         # sent with every event and status of a partial failure (a key only then; the others have none)
-        self.effectiveness = self.failure.effectiveness if self.failure.kind is FailureKind.PARTIAL else None
+        self.effectiveness = self.failure.partial_effectiveness
         self.failure_time_s = self.parameter("failure_time_s")
         self.scheduled = self.failure_time_s >= 0.0
         self.failed_at_s: float | None = None

@@ -29,7 +29,6 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from sensor_msgs.msg import JointState
 
 from afti_fcs.core.errors import MessageError
-from afti_fcs.core.failures import FailureKind
 from afti_fcs.core.plausible import COMMAND_BOUNDS
 from afti_fcs.core.sensors import N_SURFACE_SENSORS, SURFACE_SENSOR_NAMES
 from afti_fcs.core.units import (
@@ -43,7 +42,7 @@ from afti_fcs.nodes.base import AftiNode, Mode
 from afti_fcs.wire import topics
 from afti_fcs.wire.lockstep import sample_index
 from afti_fcs.wire.messages import MEASUREMENT_BOUNDS_SI, MEASUREMENT_NAMES, JointStateEncoder, read_vector, stamp_ns
-from afti_fcs.wire.records import DetectionRecord, EventKind, FdiStatus, Ready
+from afti_fcs.wire.records import DetectionRecord, EventKind, FdiStatus
 from afti_fcs.wire.startup import console_script
 
 N_Y = len(OUTPUT_NAMES)
@@ -101,29 +100,23 @@ class FdiNode(AftiNode):
             self.subscriptions_in[topics.RUN_START.name] = self.run_start_sub
         # Like the controller: the plant starts the run once this node says its inputs are matched, so a
         # real-time run does not fly its first samples past a detector still discovering them.
-        self.ready_pub = self.create_publisher(DiagnosticArray, topics.READY.relative, topics.READY.qos)
         self._ready_since = time.monotonic()
-        self.ready_timer = self.create_wall_timer(0.02, self._announce_ready_when_matched)
+        self.announce_ready_when_matched(self.subscriptions_in, while_waiting=self._waiting_for_inputs)
         sensors = ", surface sensors" if self.surface_sensors else ""
         self.get_logger().info(
             f"{self.flight_condition} {self.maneuver}: detector {self.method}{sensors} ({self.mode.value})"
         )
 
-    def _announce_ready_when_matched(self) -> None:
-        """Once every input has a matched publisher, say so on /afti/ready (the plant waits for it).
+    def _waiting_for_inputs(self, unmatched: list[str]) -> None:
+        """Until the inputs are matched: name the plant's parameter if the surface readings stay unmatched.
 
-        Surface readings unmatched for :data:`SENSORS_UNMATCHED_S` are most likely a plant without its
-        ``surface_sensors``: the run would never start, so say which parameter.
+        Unmatched for :data:`SENSORS_UNMATCHED_S` with the measurement matched, they are most likely a plant
+        without its ``surface_sensors``: the run would never start.
         """
-        unmatched = [name for name, sub in self.subscriptions_in.items() if sub.get_publisher_count() < 1]
-        if unmatched:
-            waited_s = time.monotonic() - self._ready_since
-            if topics.SURFACE_SENSORS.name in unmatched and topics.MEASUREMENT.name not in unmatched:
-                if waited_s > SENSORS_UNMATCHED_S:
-                    self._no_surface_readings(f"has no publisher after {SENSORS_UNMATCHED_S:.0f} s")
-            return
-        self.ready_timer.cancel()
-        self.ready_pub.publish(Ready(self.get_name(), tuple(self.subscriptions_in)).to_msg(self.now_ns()))
+        waited_s = time.monotonic() - self._ready_since
+        if topics.SURFACE_SENSORS.name in unmatched and topics.MEASUREMENT.name not in unmatched:
+            if waited_s > SENSORS_UNMATCHED_S:
+                self._no_surface_readings(f"has no publisher after {SENSORS_UNMATCHED_S:.0f} s")
 
     def _no_surface_readings(self, what: str) -> None:
         self.get_logger().error(
@@ -236,11 +229,9 @@ class FdiNode(AftiNode):
         self.evidence_pub.publish(self.evidence_cdr.encode(self._stamp(k), [step.evidence[h] for h in self.hypotheses]))
         if self.detection is None and step.detection is not None:
             d = step.detection
-            partial = d.failure.kind is FailureKind.PARTIAL  # the effectiveness the detector estimated
-            self.detection = DetectionRecord(
-                d.failure.name, k * self.period_s, float(d.confidence), self.method,
-                float(d.failure.effectiveness) if partial else None,
-            )  # fmt: skip
+            self.detection = DetectionRecord(  # a partial failure with the effectiveness the detector estimated
+                d.failure.name, k * self.period_s, float(d.confidence), self.method, d.failure.partial_effectiveness
+            )
             self.detection_pub.publish(self.detection.to_msg(self._stamp(k)))
             self.get_logger().warning(
                 f"detected {d.failure.name} at t = {k * self.period_s:.3f} s (confidence {d.confidence:.3f})"

@@ -22,7 +22,7 @@ import numpy as np
 from mcap_ros2._dynamic import serialize_dynamic
 
 from afti_fcs import __version__
-from afti_fcs.core.failures import FailureKind, FailureMode, failure_for_surface
+from afti_fcs.core.failures import FailureMode, failure_for_surface
 from afti_fcs.core.indices import ModelKind
 from afti_fcs.core.simulation import FAILURE_TIME_EPS, SimulationResult
 from afti_fcs.core.units import (
@@ -139,8 +139,7 @@ def write_batch_mcap(
     failure = None
     if result.failure_time_s is not None and "failed_surface" in result.info:
         mode = _failure(result.info)
-        partial = mode.kind is FailureKind.PARTIAL
-        failure = FailureEvent(mode.name, result.failure_time_s, "scheduled", mode.effectiveness if partial else None)
+        failure = FailureEvent(mode.name, result.failure_time_s, "scheduled", mode.partial_effectiveness)
     sets = gain_sets(result, metadata) if "gains" in result.info else []
     metadata = replace(
         metadata,

@@ -185,11 +185,7 @@ def fly(run: StudyRun, *, method: str, surface_sensors: bool = False) -> StudyOu
         detected=None if detection is None else detection.failure.name,
         detection_time_s=None if detection is None else float(detection.time_s),
         confidence=None if detection is None else float(detection.confidence),
-        estimated_effectiveness=(
-            float(detection.failure.effectiveness)
-            if detection is not None and detection.failure.kind is FailureKind.PARTIAL
-            else None
-        ),
+        estimated_effectiveness=None if detection is None else detection.failure.partial_effectiveness,
     )
 
 
