@@ -16,7 +16,7 @@ any other publisher once as an ``intruder`` (afti_fcs/wire/sender_check.py).
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Callable
 from typing import Any
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
@@ -34,7 +34,7 @@ from afti_fcs.recording.reader import message_class
 from afti_fcs.wire import topics
 from afti_fcs.wire.messages import diagnostic_array, stamp_ns
 from afti_fcs.wire.parameters import NodeParameters, declare
-from afti_fcs.wire.records import EventKind, Ready, RunEvent
+from afti_fcs.wire.records import EventKind, RunEvent
 from afti_fcs.wire.records import value_text as _text
 from afti_fcs.wire.scheduling import set_realtime_priority
 from afti_fcs.wire.sender_check import UNNAMED_WAIT_S, Admission, Intruder, Publisher, SenderCheck
@@ -129,36 +129,6 @@ class AftiNode(Node):
         if self.run_start_ns is None:
             self.run_start_ns = stamp_ns(msg.stamp)
             self.on_run_start()
-
-    # -- readiness ------------------------------------------------------------
-    def announce_ready_when_matched(
-        self, inputs: Mapping[str, Any], *, while_waiting: Callable[[list[str]], None] | None = None
-    ) -> None:
-        """Say once on /afti/ready that every subscription of ``inputs`` (topic -> it) has a matched publisher.
-
-        The plant starts the run only then. Fast DDS discovers participants by a burst of
-        announcements, then one every 3 s: two processes that miss each other's burst match
-        up to 3 s later. A failure event published before that reached the controller 0.9 s
-        late in a real-time test. Checked every 20 ms; until then ``while_waiting`` gets the
-        unmatched topics at each check.
-        """
-        self._ready_inputs = inputs
-        self._while_waiting = while_waiting
-        self._ready_pub = self.create_publisher(DiagnosticArray, topics.READY.relative, topics.READY.qos)
-        self._ready_timer = self.create_wall_timer(0.02, self._announce_if_matched)
-
-    def unmatched_inputs(self) -> list[str]:
-        """The topics of :meth:`announce_ready_when_matched`'s inputs without a matched publisher yet."""
-        return [name for name, sub in self._ready_inputs.items() if sub.get_publisher_count() < 1]
-
-    def _announce_if_matched(self) -> None:
-        unmatched = self.unmatched_inputs()
-        if unmatched:
-            if self._while_waiting is not None:
-                self._while_waiting(unmatched)
-            return
-        self._ready_timer.cancel()
-        self._ready_pub.publish(Ready(self.get_name(), tuple(self._ready_inputs)).to_msg(self.now_ns()))
 
     def on_run_start(self) -> None:
         """Called once when the run's t = 0 becomes known (real time); subclasses extend."""

@@ -67,7 +67,7 @@ from afti_fcs.wire.messages import (
     stamp_ns,
 )
 from afti_fcs.wire.parameters import named
-from afti_fcs.wire.records import DetectionRecord, EventKind, FailureEvent, FailureStatus, FdiStatus, GainSet
+from afti_fcs.wire.records import DetectionRecord, EventKind, FailureEvent, FailureStatus, FdiStatus, GainSet, Ready
 from afti_fcs.wire.stamps import FreshStamps
 from afti_fcs.wire.startup import console_script
 
@@ -173,7 +173,8 @@ class ControllerNode(AftiNode):
             self.subscribe(topics.ACTUATOR_COMMAND, self._on_primary_command, sample_qos)
             self.takeover_timer = self.create_wall_timer(self.takeover_after_s, self._take_over_if_silent)
             self.takeover_timer.cancel()
-        self.announce_ready_when_matched(self.inputs)
+        self.ready_pub = self.create_publisher(DiagnosticArray, topics.READY.relative, topics.READY.qos)
+        self.ready_timer = self.create_wall_timer(0.02, self._announce_ready_when_matched)
         if self.mode is Mode.REALTIME:
             if self.trigger == "timer":
                 self.timer = self.create_timer(self.period_s, self._on_timer)
@@ -234,6 +235,21 @@ class ControllerNode(AftiNode):
         self.gains_pub.publish(self.gain_set(effective_ns, reason).to_msg())
 
     # -- inputs -------------------------------------------------------------
+    def _unmatched_inputs(self) -> list[str]:
+        return [name for name, sub in self.inputs.items() if sub.get_publisher_count() < 1]
+
+    def _announce_ready_when_matched(self) -> None:
+        """Once every input has a matched publisher, say so on /afti/ready (the plant waits for it).
+
+        Fast DDS discovers participants by a burst of announcements, then one every 3 s:
+        two processes that miss each other's burst match up to 3 s later. A failure event
+        published before that reached the controller 0.9 s late in a real-time test.
+        """
+        if self._unmatched_inputs():
+            return
+        self.ready_timer.cancel()
+        self.ready_pub.publish(Ready(self.get_name(), tuple(self.inputs)).to_msg(self.now_ns()))
+
     def _reject(self, exc: MessageError, stamp: int) -> None:
         self.rejected += 1
         self.get_logger().warning(f"rejected: {exc}; keeping the last valid value", throttle_duration_sec=1.0)
@@ -477,7 +493,7 @@ class ControllerNode(AftiNode):
         }
         if self.mode is Mode.LOCKSTEP:
             values["waiting_for"] = ",".join(self.join.waiting_for())
-        values["unmatched_inputs"] = ",".join(self.unmatched_inputs())
+        values["unmatched_inputs"] = ",".join(self._unmatched_inputs())
         return level, f"{self.law.active.value} gains", values
 
 

@@ -42,7 +42,7 @@ from afti_fcs.nodes.base import AftiNode, Mode
 from afti_fcs.wire import topics
 from afti_fcs.wire.lockstep import sample_index
 from afti_fcs.wire.messages import MEASUREMENT_BOUNDS_SI, MEASUREMENT_NAMES, JointStateEncoder, read_vector, stamp_ns
-from afti_fcs.wire.records import DetectionRecord, EventKind, FdiStatus
+from afti_fcs.wire.records import DetectionRecord, EventKind, FdiStatus, Ready
 from afti_fcs.wire.startup import console_script
 
 N_Y = len(OUTPUT_NAMES)
@@ -100,23 +100,29 @@ class FdiNode(AftiNode):
             self.subscriptions_in[topics.RUN_START.name] = self.run_start_sub
         # Like the controller: the plant starts the run once this node says its inputs are matched, so a
         # real-time run does not fly its first samples past a detector still discovering them.
+        self.ready_pub = self.create_publisher(DiagnosticArray, topics.READY.relative, topics.READY.qos)
         self._ready_since = time.monotonic()
-        self.announce_ready_when_matched(self.subscriptions_in, while_waiting=self._waiting_for_inputs)
+        self.ready_timer = self.create_wall_timer(0.02, self._announce_ready_when_matched)
         sensors = ", surface sensors" if self.surface_sensors else ""
         self.get_logger().info(
             f"{self.flight_condition} {self.maneuver}: detector {self.method}{sensors} ({self.mode.value})"
         )
 
-    def _waiting_for_inputs(self, unmatched: list[str]) -> None:
-        """Until the inputs are matched: name the plant's parameter if the surface readings stay unmatched.
+    def _announce_ready_when_matched(self) -> None:
+        """Once every input has a matched publisher, say so on /afti/ready (the plant waits for it).
 
-        Unmatched for :data:`SENSORS_UNMATCHED_S` with the measurement matched, they are most likely a plant
-        without its ``surface_sensors``: the run would never start.
+        Surface readings unmatched for :data:`SENSORS_UNMATCHED_S` are most likely a plant without its
+        ``surface_sensors``: the run would never start, so say which parameter.
         """
-        waited_s = time.monotonic() - self._ready_since
-        if topics.SURFACE_SENSORS.name in unmatched and topics.MEASUREMENT.name not in unmatched:
-            if waited_s > SENSORS_UNMATCHED_S:
-                self._no_surface_readings(f"has no publisher after {SENSORS_UNMATCHED_S:.0f} s")
+        unmatched = [name for name, sub in self.subscriptions_in.items() if sub.get_publisher_count() < 1]
+        if unmatched:
+            waited_s = time.monotonic() - self._ready_since
+            if topics.SURFACE_SENSORS.name in unmatched and topics.MEASUREMENT.name not in unmatched:
+                if waited_s > SENSORS_UNMATCHED_S:
+                    self._no_surface_readings(f"has no publisher after {SENSORS_UNMATCHED_S:.0f} s")
+            return
+        self.ready_timer.cancel()
+        self.ready_pub.publish(Ready(self.get_name(), tuple(self.subscriptions_in)).to_msg(self.now_ns()))
 
     def _no_surface_readings(self, what: str) -> None:
         self.get_logger().error(
