@@ -42,11 +42,17 @@ glr:
   # commanded away; the onset that matters is then the latest one before it moves, within the window.
   # Above the threshold the window stops sliding until the failure is isolated.
   window_samples: 50
-  # Once the surface is isolated but its kinds are not (floating vs stuck near trim differ by a constant
-  # force and moment that the gust states absorb: their statistics can stay within 2 of each other for
-  # seconds), declare the leading kind after 5 samples (0.1 s), with its lower confidence. Both kinds
-  # mean the same to the controller: the surface cannot be moved.
-  kind_wait_samples: 5
+  # Once the surface is isolated but its kinds are not, two cases. Floating, and stuck within the trim
+  # resolution of trim (the jam whose one-sample signature reaches the isolation margin: 0.04-0.25 deg for
+  # the tails, 0.21-0.95 deg for the flaperons without surface sensors), are one aircraft in the thesis'
+  # model (Eq. 2-41: floating is held at trim): declared floating at once, with both kinds' posterior.
+  # Other kinds (a flaperon at 25 % against floating, a tail stuck at 2.2 deg against partial) separate
+  # as the surface is commanded: wait up to 25 samples (0.5 s) for the margin, then declare the leading
+  # kind with its lower confidence. 5 samples (the first choice) named 3 of 1512 such runs the wrong kind
+  # in the full study (a flaperon at 25 % floating, twice; a tail stuck at 2.2 deg partial); 15 named them
+  # right, one with posterior 0.70; 25 all with posterior >= 0.99, and the thesis failure's latency is
+  # unchanged (it never waits). Floating and stuck both mean the controller must drop the surface.
+  kind_wait_samples: 25
   # Losses of effectiveness nu = 1 - e a partial failure is tested at: its statistic is the largest of
   # these simple likelihood ratios, so each counts in the bound above (20 failures + 3 more grid losses
   # for each of the 7 partial ones = 41 tests: 41 n e^-h = 2.8e-7 per 10 s run at h = 25). One loss

@@ -38,6 +38,7 @@ ALL_PUBLISHERS = "all"
 SUBSCRIBERS: dict[str, tuple[str, ...]] = {
     topics.MEASUREMENT.name: (topics.CONTROLLER_NODE, topics.FDI_NODE),
     topics.ACTUATOR_COMMAND.name: (topics.PLANT_NODE, topics.FDI_NODE),
+    topics.APPLIED_COMMAND.name: (topics.FDI_NODE,),  # real time, computation_delay_s > 0
     topics.SURFACE_SENSORS.name: (topics.FDI_NODE,),  # surface_sensors: true
     topics.REFERENCE.name: (topics.CONTROLLER_NODE,),
     topics.FAILURE.name: (topics.PLANT_NODE, topics.CONTROLLER_NODE),
@@ -55,9 +56,6 @@ SUBSCRIBERS: dict[str, tuple[str, ...]] = {
 STANDBY_READS: tuple[str, ...] = (topics.ACTUATOR_COMMAND.name,)
 """What controller_node reads only as ``controller_standby`` (the primary's command): named in its box, no edge."""
 
-EXTRA_PUBLISHERS: dict[str, tuple[str, ...]] = {topics.READY.name: (topics.RECORDER_NODE, topics.FDI_NODE)}
-"""Publishers besides the Topic's own: the recorder says on /afti/ready that each topic it awaits has a
-publisher, fdi_node that each of its inputs has."""
 
 CRITICAL_PATH: tuple[tuple[str, str, str], ...] = (
     (topics.PLANT_NODE, topics.CONTROLLER_NODE, topics.MEASUREMENT.name),
@@ -110,9 +108,12 @@ def _box_id(publisher: str) -> str:
 
 
 def publishers(topic: topics.Topic) -> tuple[str, ...]:
-    """The boxes that publish ``topic``: its producers (a standby controller drawn as the controller), and extras."""
-    names = [_box_id(n) for n in topics.producers(topic) if n != topics.CONTROLLER_STANDBY]
-    return (*names, *EXTRA_PUBLISHERS.get(topic.name, ()))
+    """The boxes that publish ``topic``: its producers (a standby controller drawn as the controller).
+
+    /afti/ready has four: the recorder says on it that each topic it awaits has a publisher, the
+    controller and fdi_node that each of their inputs has.
+    """
+    return tuple(_box_id(n) for n in topics.producers(topic) if n != topics.CONTROLLER_STANDBY)
 
 
 def _all_topics() -> list[tuple[str, tuple[str, ...]]]:

@@ -83,9 +83,8 @@ class AftiNode(Node):
         self.run_start_ns: int | None = 0 if self.mode is Mode.LOCKSTEP else None
         self.run_start_sub = None
         if follows_run_start and self.mode is Mode.REALTIME:
-            self.run_start_sub = self.create_subscription(
-                Header, topics.RUN_START.relative, self._on_run_start_msg, topics.RUN_START.qos
-            )
+            # Only the plant's: a rogue t = 0 would shift every stamp this node reads and writes.
+            self.run_start_sub = self.subscribe(topics.RUN_START, self._on_run_start_msg)
         if self.mode is Mode.REALTIME and self.realtime_priority > 0:
             # Now: the DDS threads that deliver the samples exist, and later ones inherit the policy.
             refused = set_realtime_priority(self.realtime_priority)

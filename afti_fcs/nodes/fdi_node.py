@@ -16,7 +16,11 @@ detection) is computed from sample k - 1's measurement and command, so the
 controller at sample k waits for it and a lockstep run is the batch run with
 the detector in the loop (:func:`afti_fcs.core.simulation.simulate`: a failure
 declared at sample k is flown from k + 1). In real time the controller acts on
-the latched detection when it arrives.
+the latched detection when it arrives; with a computation delay it reads the
+commands where the plant says what acted (/afti/applied_command, the output
+wrap-around): a command that came after its instant never acted, the one before
+it did. Taken as sent, a frame overrun would look to the detector like a
+surface that did not follow its command.
 """
 
 from __future__ import annotations
@@ -89,9 +93,16 @@ class FdiNode(AftiNode):
         self.status_pub = self.create_publisher(DiagnosticArray, topics.FDI_STATUS.relative, topics.FDI_STATUS.qos)
         self.evidence_pub = self.create_publisher(JointState, topics.EVIDENCE.relative, topics.EVIDENCE.qos)
         qos = topics.LIVE_SAMPLE_QOS if self.mode is Mode.REALTIME else topics.MEASUREMENT.qos
+        # Real time with d > 0 a command may come after its instant and never act: the plant says what did.
+        wrapped = self.mode is Mode.REALTIME and float(self._value("computation_delay_s")) > 0.0
+        self.command_topic = topics.APPLIED_COMMAND if wrapped else topics.ACTUATOR_COMMAND
+        if wrapped:
+            command_sub = self.subscribe(topics.APPLIED_COMMAND, self._on_command, qos)
+        else:
+            command_sub = self.subscribe(topics.ACTUATOR_COMMAND, self._on_command, qos)
         self.subscriptions_in = {
             topics.MEASUREMENT.name: self.subscribe(topics.MEASUREMENT, self._on_measurement, qos),
-            topics.ACTUATOR_COMMAND.name: self.subscribe(topics.ACTUATOR_COMMAND, self._on_command, qos),
+            self.command_topic.name: command_sub,
         }
         if self.surface_sensors:
             sensors_sub = self.subscribe(topics.SURFACE_SENSORS, self._on_surface_sensors, qos)
@@ -161,7 +172,7 @@ class FdiNode(AftiNode):
     def _on_command(self, msg: JointState) -> None:
         stamp = stamp_ns(msg.header.stamp)
         try:
-            command = read_vector(msg, SURFACE_NAMES, topic=topics.ACTUATOR_COMMAND.name, bounds=COMMAND_BOUNDS)
+            command = read_vector(msg, SURFACE_NAMES, topic=self.command_topic.name, bounds=COMMAND_BOUNDS)
         except MessageError as exc:
             self._reject(exc, stamp)
             return

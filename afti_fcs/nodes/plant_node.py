@@ -90,7 +90,7 @@ from afti_fcs.core.units import STATE_NAMES, SURFACE_NAMES, outputs_to_si, state
 from afti_fcs.nodes import specs
 from afti_fcs.nodes.base import AftiNode, Mode
 from afti_fcs.wire import topics
-from afti_fcs.wire.command_schedule import ON_TIME_TOLERANCE_S, CommandSchedule, Overrun
+from afti_fcs.wire.command_schedule import ON_TIME_TOLERANCE_S, ActingCommands, CommandSchedule, Overrun
 from afti_fcs.wire.command_timeout import CommandTimeout
 from afti_fcs.wire.lockstep import HELD, TICK_NAMES, Held, LockstepScheduler, sample_index, tick_position
 from afti_fcs.wire.messages import (
@@ -206,8 +206,10 @@ class PlantNode(AftiNode):
         self.line = CommandDelayLine(self.computation_delay_s, self.period_s, np.zeros(N_SURFACES))
         # Real time with d > 0: commands waiting for their instant s + d, and the overruns.
         self.schedule: CommandSchedule | None = None
+        self.applied: ActingCommands | None = None  # what acts from each command's instant: /afti/applied_command
         if self.mode is Mode.REALTIME and self.computation_delay_s > 0.0:
             self.schedule = CommandSchedule(self.computation_delay_s)
+            self.applied = ActingCommands(self.computation_delay_s, np.zeros(N_SURFACES))
         self._unreported_overruns = 0  # real time: overruns since the last command_overrun event
         self._unreported_lateness_s = 0.0
         self._overrun_event_s: float | None = None
@@ -244,6 +246,11 @@ class PlantNode(AftiNode):
         self.state_pub = self.create_publisher(JointState, topics.STATE.relative, topics.STATE.qos)
         self.surfaces_pub = self.create_publisher(JointState, topics.SURFACES.relative, topics.SURFACES.qos)
         self.tick_pub = self.create_publisher(JointState, topics.TICK.relative, topics.TICK.qos)
+        # Published in real time with d > 0 only; there in every mode, so a reader that awaits it can start.
+        self.applied_pub = self.create_publisher(
+            JointState, topics.APPLIED_COMMAND.relative, topics.APPLIED_COMMAND.qos
+        )
+        self.applied_cdr = JointStateEncoder(SURFACE_NAMES, topics.APPLIED_COMMAND.frame_id)
         # Only an aircraft said to have surface position sensors publishes them: none, no work on the loop.
         self.surface_sensors_pub = None
         if self.parameter("surface_sensors"):
@@ -273,7 +280,7 @@ class PlantNode(AftiNode):
         # The tick carries the run's last sample, so the nodes that publish ahead of it stop there.
         self._tick_values = tick_position(self.lockstep.final_index, self.tick_samples)
         self.ready_nodes: set[str] = set()
-        self.create_subscription(DiagnosticArray, topics.READY.relative, self._on_ready, topics.READY.qos)
+        self.subscribe(topics.READY, self._on_ready)  # only from the nodes that may say so: a rogue could start us
         self.gate = StartGate(
             self.wait_for_nodes,
             lockstep=self.mode is Mode.LOCKSTEP,
@@ -342,6 +349,8 @@ class PlantNode(AftiNode):
 
     # -- inputs -----------------------------------------------------------------
     def _on_command(self, msg: JointState) -> None:
+        if self.ended:
+            return  # departed: the run is over, and the node's context is shutting down
         t_ns = stamp_ns(msg.header.stamp)
         try:
             command = read_vector(msg, SURFACE_NAMES, topic=topics.ACTUATOR_COMMAND.name, bounds=COMMAND_BOUNDS)
@@ -373,6 +382,11 @@ class PlantNode(AftiNode):
                 if overrun is not None:
                     self._on_overrun(overrun)
                 self._integrate_ahead()
+                # Then, off the loop's path, what acts from the command's instant (by the schedule's own rule):
+                # the detector must know an overrun's command never acted.
+                applied, _ = self.applied.observe(self.run_time_s(t_ns), command, now)
+                if not self.ended:
+                    self.applied_pub.publish(self.applied_cdr.encode(t_ns, applied))
 
     def _on_failure_status(self, msg: DiagnosticArray) -> None:
         try:
@@ -712,6 +726,8 @@ class PlantNode(AftiNode):
 
     def _realtime_sample(self) -> None:
         """Sample the aircraft and publish: the measurement first, the controller waits for it."""
+        if self.ended:
+            return  # departed: the run is over, and the node's context is shutting down
         now = self._wall_run_time_s()
         if self.schedule is None:
             t = now  # d = 0: the wall instant
@@ -742,6 +758,8 @@ class PlantNode(AftiNode):
             # first: the controller waits for it, and what follows reaches the same state (checked below)
             self.measurement_pub.publish(prepared[0])
         self._advance_to(t)
+        if self.ended:
+            return  # departed on the way to t: nothing more is published
         stamp = self._stamp_of(t)
         k = self._period_index(t)
         self.plant.gust = self.gusts.at(k)

@@ -83,6 +83,10 @@ def _markdown(summary: dict, figure: str) -> str:
             ],
         ),
         "",
+        f"Isolation is the right surface and kind; {summary.get('look_alike_isolations', 0)} of the isolated runs "
+        "named a surface stuck near trim floating, or the reverse: within the detector's trim resolution the two "
+        "are one aircraft (the thesis' floating surface is held at trim, Eq. 2-41).",
+        "",
         f"The thesis' failure (right tail floating): {rt['detected']} of {rt['runs']} detected, latency p50 / p95 / "
         f"max {_ms(rt['detection_latency_p50_s'])} / {_ms(rt['detection_latency_p95_s'])} / "
         f"{_ms(rt['detection_latency_max_s'])} ms.",

@@ -203,6 +203,13 @@ ACTUATOR_COMMAND = Topic(
     "commanded deflection of the 7 effectors (rad; thrust dT) in position, held by the plant until the next one",
     frame_id=SURFACES_FRAME,
 )  # fmt: skip
+APPLIED_COMMAND = Topic(
+    "/afti/applied_command", JOINT_STATE, SAMPLE_QOS, PLANT_NODE,
+    "real time with computation_delay_s > 0 only: the command acting on the 7 effectors from t_k + d (rad; "
+    "thrust dT) in position, stamped t_k: the controller's command of sample k if it came by then, else the "
+    "one held (an overrun). The flight computer's output wrap-around: fdi_node reads its commands here",
+    frame_id=SURFACES_FRAME,
+)  # fmt: skip
 REFERENCE = Topic(
     "/afti/reference", JOINT_STATE, SAMPLE_QOS, COMMAND_NODE,
     "the command vector v for the six outputs (SI, names as /afti/measurement)",
@@ -316,7 +323,8 @@ BLEND_NAMES: tuple[str, ...] = ("stick", "lowpassed", "washedout")
 """Entries of /afti/stick/blend."""
 
 AFTI_TOPICS: tuple[Topic, ...] = (
-    MEASUREMENT, STATE, SURFACES, SURFACE_SENSORS, ACTUATOR_COMMAND, REFERENCE, ERROR, INTEGRATOR, TIMING,
+    MEASUREMENT, STATE, SURFACES, SURFACE_SENSORS, ACTUATOR_COMMAND, APPLIED_COMMAND, REFERENCE, ERROR, INTEGRATOR,
+    TIMING,
     GAINS, FAILURE, FAILURE_STATUS, DETECTION, FDI_STATUS, EVIDENCE, EVENTS, TICK, RUN_START, READY, DIAGNOSTICS,
     STICK, STICK_BLEND,
 )  # fmt: skip
@@ -347,12 +355,15 @@ def sample_topics_of(nodes: tuple[str, ...] | list[str], switched_on: Iterable[s
 def producers(topic: Topic) -> tuple[str, ...]:
     """The nodes allowed to publish ``topic`` into a consumer (see afti_fcs/wire/sender_check.py).
 
-    Its publisher; the reference has two sources, the command a primary and a standby controller.
+    Its publisher; the reference has two sources, the command a primary and a standby controller,
+    the readiness every node the plant may wait for on it.
     """
     if topic is REFERENCE:
         return COMMAND_SOURCES
     if topic is ACTUATOR_COMMAND:
         return (CONTROLLER_NODE, CONTROLLER_STANDBY)
+    if topic is READY:
+        return (CONTROLLER_NODE, CONTROLLER_STANDBY, FDI_NODE, RECORDER_NODE)
     return (topic.publisher,)
 
 

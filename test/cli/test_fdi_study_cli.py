@@ -38,6 +38,7 @@ def test_the_summary_has_the_issues_keys_and_counts_every_run(studies):
     assert len(summary["cases"]) == 7 and {c["flight_condition"] for c in summary["cases"]} == {"0.9M"}
     html = (d / "fdi_study.html").read_text()
     assert "Failure detection study" in html and "analytical redundancy" in html
+    assert f"{summary['look_alike_isolations']} of the isolated runs" in html
     assert (d / "fdi_latency.png").stat().st_size > 0
     assert "fdi_latency.png" in html
 
@@ -47,10 +48,10 @@ def test_no_false_alarm_every_failure_isolated_and_partial_effectiveness_estimat
         _, summary = studies[sensors]
         assert summary["false_alarms"] == 0 and summary["missed"] == 0
         assert summary["isolation_accuracy"] == 1.0
-        # the quick study's partial flaperon leaves 25 % and 50 %; the estimate is the loss a / b
+        # the quick study's partial flaperon leaves 25, 50 and 75 %; the estimate is the loss a / b
         assert summary["partial_effectiveness_error_max"] < 0.1
         partial = [r for r in summary["runs"] if r["failure"] == "left_flaperon_partial"]
-        assert {r["effectiveness"] for r in partial} == {0.25, 0.5}
+        assert {r["effectiveness"] for r in partial} == {0.25, 0.5, 0.75}
 
 
 def test_surface_sensors_make_detection_no_slower(studies):

@@ -391,20 +391,28 @@ def test_realtime_plant_refuses_stale_and_future_command_stamps(ros_env, tmp_pat
     assert any("older than the last one accepted" in r for r in reasons)
 
 
-def test_plant_ends_the_run_when_the_aircraft_departs(ros_env, tmp_path, make_probe, processes):
+@pytest.mark.parametrize("mode", ["lockstep", "realtime"])
+def test_plant_ends_the_run_when_the_aircraft_departs(ros_env, tmp_path, make_probe, processes, mode):
     """0.9M is unstable open loop (max Re(eig A) = 0.97 1/s): a 0.2 s tail pulse, then trim commands, and the
     aircraft diverges. The plant ends the run at the envelope (afti_fcs.core.envelope) instead of
-    integrating to 1e50: one ERROR line, a departed event, exit 1, no traceback."""
+    integrating to 1e50: one ERROR line, a departed event, exit 1, no traceback. In real time too, with a
+    frame delay and surface sensors: the sampling timer that fires after the end publishes nothing (it
+    once raised on the closed context)."""
     probe = _stand_in_controller(make_probe, (topics.EVENTS, topics.MEASUREMENT))
     command_pub = probe.publisher(topics.ACTUATOR_COMMAND)
     pulse = np.zeros(7)
     pulse[:2] = -0.1  # both tails, rad
+    first: list[int] = []
 
     def answer(msg) -> None:
-        k = stamp_ns(msg.header.stamp) // T_NS
-        command_pub.publish(joint_state(k * T_NS, SURFACE_NAMES, pulse if k < 10 else np.zeros(7)))
+        stamp = stamp_ns(msg.header.stamp)
+        first.extend([] if first else [stamp])  # real time: stamps count from the run start
+        k = (stamp - first[0]) // T_NS
+        command_pub.publish(joint_state(stamp, SURFACE_NAMES, pulse if k < 10 else np.zeros(7)))
 
     params = {**STAND_IN, "use_failure_injector": "false", "duration_s": "6.0"}
+    if mode == "realtime":
+        params.update(mode="realtime", use_sim_time="false", computation_delay_s="0.02", surface_sensors="true")
     rc, output = _fly_plant(probe, answer, params, ros_env, tmp_path, processes)
     assert rc == 1 and "Traceback" not in output, output
     errors = [line for line in output.splitlines() if "[ERROR]" in line]
@@ -414,8 +422,8 @@ def test_plant_ends_the_run_when_the_aircraft_departs(ros_env, tmp_path, make_pr
     assert event.detail("quantity") in ("alpha", "A_np") and abs(float(event.detail("value"))) > 13.5
     assert 0.5 < event.time_s < 3.0  # the open-loop divergence takes about a second here
     assert not any(e.kind == "run_complete" for e in probe.events())
-    last = max(stamp_ns(m.header.stamp) for m in probe.got(topics.MEASUREMENT)) * 1e-9
-    assert last <= event.time_s + 1e-9  # nothing measured after the departure
+    last = max(stamp_ns(m.header.stamp) for m in probe.got(topics.MEASUREMENT))
+    assert last <= event.stamp_ns  # nothing measured after the departure
 
 
 def test_plant_does_not_start_while_a_controller_input_has_no_publisher(ros_env, tmp_path, processes):

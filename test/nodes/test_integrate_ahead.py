@@ -15,6 +15,7 @@ import pytest
 import rclpy
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
+from support.clocks import WallClock
 
 from afti_fcs.core.units import SURFACE_NAMES
 from afti_fcs.wire.messages import joint_state
@@ -35,21 +36,6 @@ class _Capture:
     def publish(self, msg) -> None:
         self.sent.append(msg)
         self.at.append(self.wall["t"])
-
-
-class _Clock:
-    """Stands in for the node's clock: the wall time the test sets, moved on by ``tick`` s at every reading."""
-
-    def __init__(self, wall: dict[str, float]) -> None:
-        self.wall = wall
-
-    def now(self) -> _Clock:
-        return self
-
-    @property
-    def nanoseconds(self) -> int:
-        self.wall["t"] += self.wall.get("tick", 0.0)  # a busy wait on this clock ends
-        return int(self.wall["t"] * 1e9)
 
 
 def _fly(
@@ -99,7 +85,7 @@ def _fly(
         else:
             node._integrate_ahead = lambda: None
         node._wall_run_time_s = lambda: wall["t"]
-        node.get_clock = lambda: _Clock(wall)
+        node.get_clock = lambda: WallClock(wall)
         monotonic = {"t": 0.0, "reads": 0}
 
         def fake_monotonic() -> float:

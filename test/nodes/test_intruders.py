@@ -2,8 +2,9 @@
 
 Lockstep, 0.9M, 9 g, right tail floating at 2 s, swap 0.1 s later (Table 5-1 -> 5-2 gains). A rogue node
 on the domain answers every measurement with an actuator command of its own (both tails +25 deg, the
-Table 3-1 limit, stamped like the sample), latches a fake ``left_tail_floating`` failure at t = 0 and sends
-a left-tail-failed status for every sample. Before sender identification the rogue won every sample
+Table 3-1 limit, stamped like the sample), latches a fake ``left_tail_floating`` failure at t = 0, sends
+a left-tail-failed status for every sample, and says on /afti/ready that the controller is ready (which
+would start the run before the controller's inputs are matched). Before sender identification the rogue won every sample
 (alpha 2.7e4 deg) and the fake failure retuned the controller. Now each consumer refuses it: the
 aircraft's state equals the batch run to 1e-9, and each refused (consumer, topic) is reported once.
 """
@@ -23,7 +24,7 @@ from afti_fcs.core.simulation import SimulationOptions
 from afti_fcs.core.units import SURFACE_NAMES, states_from_si
 from afti_fcs.wire import topics
 from afti_fcs.wire.messages import joint_state, stamp_ns
-from afti_fcs.wire.records import FailureEvent, FailureStatus
+from afti_fcs.wire.records import FailureEvent, FailureStatus, Ready
 
 pytestmark = pytest.mark.graph
 
@@ -38,6 +39,7 @@ def _start_rogue(domain: int) -> Probe:
     command_pub = rogue.publisher(topics.ACTUATOR_COMMAND)
     status_pub = rogue.publisher(topics.FAILURE_STATUS)
     rogue.publisher(topics.FAILURE).publish(FailureEvent(FAKE, 0.0, "scheduled").to_msg(0))
+    rogue.publisher(topics.READY).publish(Ready("controller_node", (topics.MEASUREMENT.name,)).to_msg(0))
 
     def answer(msg: JointState) -> None:
         stamp = stamp_ns(msg.header.stamp)
@@ -78,6 +80,7 @@ def test_the_loop_refuses_a_rogue_publisher_and_reports_it_once(domain, tmp_path
         ("plant_node", topics.ACTUATOR_COMMAND.name),
         ("plant_node", topics.FAILURE.name),
         ("plant_node", topics.FAILURE_STATUS.name),
+        ("plant_node", topics.READY.name),
         ("controller_node", topics.FAILURE.name),
         ("controller_node", topics.FAILURE_STATUS.name),
     ])  # fmt: skip
@@ -90,7 +93,7 @@ def test_the_loop_refuses_a_rogue_publisher_and_reports_it_once(domain, tmp_path
     # most once); every later status counts them.
     said = [(s.name, next(kv.value for kv in s.values if kv.key == "topic")) for s in named]
     assert len(said) == len(set(said))
-    assert run.collector.statuses("plant_node")[-1]["intruders_refused"] == "3"
+    assert run.collector.statuses("plant_node")[-1]["intruders_refused"] == "4"
     assert run.collector.statuses("controller_node")[-1]["intruders_refused"] == "2"
     # The failure the loop flew is the real one, reconfigured for 0.1 s after it.
     failures = {e.detail("failure_type") for e in run.collector.events() if e.kind in ("failure", "failure_applied")}

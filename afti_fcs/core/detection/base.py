@@ -47,7 +47,8 @@ class Detection:
         Time of the sample at which it was declared, k T (s).
     confidence : float
         In [0, 1]: the hypothesis' probability (MMAE) or its posterior against
-        healthy and the other failures from the likelihood ratios, equal priors (GLR).
+        healthy and the other failures from the likelihood ratios, equal priors (GLR;
+        a surface named floating for a jam near trim: the two kinds' together).
     """
 
     failure: FailureMode
@@ -121,6 +122,9 @@ class FailureDetector(abc.ABC):
         self.failures = failures
         self.period_s = float(period_s)
         self.surface_sensors = bool(surface_sensors)
+        self.trim_resolution_rad = np.zeros(N_SURFACES)
+        """(7,) per surface: the smallest jam (rad) the method tells from the surface floating (its subclass sets it:
+        :meth:`~afti_fcs.core.detection.kalman.FilterBank.trim_resolution_rad` at its own decision level)."""
         self._next = 0
         self._detection: Detection | None = None
 

@@ -50,10 +50,17 @@ g_f = max(0, max_theta l). The detector
 declares the f with the largest g_f once g_f >= ``threshold`` and g_f leads every other
 failure by ``isolation_margin`` (the log-likelihood ratio between the two failures).
 If the surface is isolated (the lead holds over every failure of another surface) but
-its kinds stay within the margin for ``kind_wait_samples``, the leading kind is
-declared, with the lower confidence its posterior then has: a surface stuck near trim
-and a floating one differ by a constant force and moment, which the filter's gust
-states absorb, so their statistics may never separate. (Both mean the controller
+its kinds stay within the margin, two cases. A floating surface and one stuck within
+the trim resolution of trim (:meth:`~.kalman.FilterBank.trim_resolution_rad` at the
+isolation margin: the jam one sample tells from trim) are the same aircraft in the
+thesis' model, a floating surface being one held at trim (Eq. 2-41), and differ after
+the first samples only by a constant force and moment that the filter's gust states
+absorb: the detection names the surface floating at once, with both kinds' posterior,
+where the jam is near trim at every onset the data allows (those whose statistic is
+within the margin of the best: an onset a sample off may leave the jam off trim).
+Other kinds may separate as the surface is commanded: the detector waits up to
+``kind_wait_samples`` for the margin, then declares the leading kind with the lower
+confidence its posterior then has. (Floating and stuck both mean the controller
 must drop the surface.)
 
 While some g_f is above the threshold but the failure is not yet isolated, the window
@@ -180,6 +187,9 @@ class GLRDetector(FailureDetector):
         self._jam_output = np.stack([m.H[:, m.layout.jam] for m in models[1:]])  # (F, m); zero unless stuck
         surfaces = np.array([f.surface for f in failures])
         self._same_surface = surfaces[:, None] == surfaces[None, :]
+        self._floating = np.array([f.kind is FailureKind.FLOATING for f in failures])
+        self.trim_resolution_rad = self.filter.trim_resolution_rad(settings.isolation_margin)
+        """(7,) per surface: a jam within this of trim is the floating surface to the data (rad; see _decide)."""
         self._reset()
 
     def _reset(self) -> None:
@@ -193,6 +203,7 @@ class GLRDetector(FailureDetector):
         self._onset = np.full(W, -1)  # onset period theta of each slot; -1: empty
         self._surface_held = 0  # samples the leading surface has been isolated but not its kind
         self._best_slot = np.zeros(F, dtype=int)
+        self._slot_llr = np.full((F, W), -np.inf)  # the last sample's log-likelihood ratio per failure and onset
 
     def _step(self, k: int, z: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, Candidate | None]:
         flt = self.filter
@@ -212,6 +223,7 @@ class GLRDetector(FailureDetector):
         self._a += np.where(live, rho @ S_inv_r, 0.0)
         self._b += np.where(live, np.sum((rho @ S_inv) * rho, axis=-1), 0.0)
         llr = np.where(live, self._llr(), -np.inf)
+        self._slot_llr = llr
         self._best_slot = np.argmax(llr, axis=1)
         g = np.maximum(llr.max(axis=1), 0.0)
         flt.correct(r[None, :], k)
@@ -258,7 +270,20 @@ class GLRDetector(FailureDetector):
             return None
         return float(np.clip(self._a[index, slot] * self._unit[index] / b, 0.0, 1.0))
 
-    def _declare(self, best: int, g: np.ndarray) -> tuple[int, float, FailureMode | None]:
+    def _trim_look_alikes(self, kinds: np.ndarray) -> bool:
+        """Whether failures ``kinds`` (indices, one surface) are its floating one and a jam within trim resolution."""
+        if len(kinds) != 2 or self._floating[kinds].sum() != 1 or self._stuck[kinds].sum() != 1:
+            return False
+        stuck = int(kinds[self._stuck[kinds]][0])
+        # Every onset the data leaves the jam (its statistic within the margin of the best) puts it near trim.
+        llr = self._slot_llr[stuck]
+        onsets = llr >= llr.max() - self.settings.isolation_margin
+        jams = self._jam_value[stuck, onsets]
+        return bool(np.all(np.abs(jams) <= self.trim_resolution_rad[self._jam_surface[stuck]]))
+
+    def _declare(
+        self, best: int, g: np.ndarray, confidence: float | None = None
+    ) -> tuple[int, float, FailureMode | None]:
         """The declaration of failure ``best``: a partial one with its estimated effectiveness.
 
         Without surface sensors an estimate below the range's 1 % is the surface floating: at e = 0
@@ -276,7 +301,7 @@ class GLRDetector(FailureDetector):
                 failure = floating(surface)
             else:
                 failure = self.failures[best].with_effectiveness(effectiveness)
-        return best, _posterior(g, best), failure
+        return best, _posterior(g, best) if confidence is None else confidence, failure
 
     def _decide(self, g: np.ndarray) -> tuple[int, float, FailureMode | None] | None:
         """(failure, confidence, failure as estimated) to declare now, or None (see the module docstring)."""
@@ -290,8 +315,13 @@ class GLRDetector(FailureDetector):
         if np.all(lead >= margin):
             return self._declare(best, g)
         if np.all((lead >= margin) | self._same_surface[best]):
-            # The surface is isolated, its kinds are not (yet): look-alikes such as floating
-            # and stuck near trim, whose difference the gust states absorb.
+            # The surface is isolated, its kinds are not (yet). Floating and stuck within the
+            # trim resolution are one aircraft to the data: declare floating now, with both
+            # kinds' posterior. Other look-alikes may still separate: wait for them.
+            kinds = np.append(np.flatnonzero(lead < margin), best)  # its kinds within the margin
+            if self._trim_look_alikes(kinds):
+                floating_index = int(kinds[self._floating[kinds]][0])
+                return self._declare(floating_index, g, confidence=sum(_posterior(g, i) for i in kinds))
             self._surface_held += 1
             if self._surface_held > self.settings.kind_wait_samples:
                 return self._declare(best, g)

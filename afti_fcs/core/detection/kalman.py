@@ -187,6 +187,20 @@ class FilterBank:
         self.x = np.einsum("hij,hj->hi", self.Phi, self.x)
         self.x[:, :N_AIRCRAFT_STATES] += self.weights @ contribution.T
 
+    def trim_resolution_rad(self, log_likelihood_ratio: float) -> np.ndarray:
+        """(7,) per surface: the smallest constant deflection (rad) one measurement tells from trim.
+
+        A jam delta of surface j adds G_j delta to z, where G_j is the first (healthy)
+        hypothesis' feedthrough column; in one sample its log-likelihood ratio against trim is
+        delta^2 G_j' S^-1 G_j / 2 (steady S). The value returned reaches ``log_likelihood_ratio``;
+        below it a surface stuck there and one floating (held at trim, Eq. 2-41) differ by less
+        than the test can tell, and a constant force the gust states absorb over later samples.
+        """
+        G = self.feedthrough[0]
+        info = np.einsum("mj,mp,pj->j", G, self.S_inv[0, self._last], G)
+        with np.errstate(divide="ignore"):
+            return np.sqrt(2.0 * float(log_likelihood_ratio) / info)
+
     def reset(self) -> None:
         """Back to trim: every state zero (the prior mean)."""
         self.x[:] = 0.0

@@ -115,6 +115,9 @@ class MMAEDetector(FailureDetector):
         self.settings = settings
         self.bank = FilterBank(models)
         self.actuators = actuators
+        p = settings.declare_probability
+        self.trim_resolution_rad = self.bank.trim_resolution_rad(float(np.log(p / (1.0 - p))))
+        """(7,) per surface: a jam within this of trim is the floating surface to the data (rad)."""
         jammed = [(1 + i, int(f.surface)) for i, (f, m) in enumerate(zip(failures, models[1:])) if m.jammed]
         self._jammed_rows = np.array([row for row, _ in jammed], dtype=int)
         self._jammed_surfaces = np.array([surface for _, surface in jammed], dtype=int)

@@ -13,14 +13,20 @@ What the defaults are and why:
   quiet in them is quiet in 99.9 % of flight;
 - failure instants 0.5 s and 1.5 s into the maneuver (the surfaces are on
   their way and away from trim), and 2.5 s in the full study;
-- a partial failure leaves 25 %, 50 % or 75 % effectiveness, one per instant
-  (0.5, 1.5, 2.5 s: :data:`PARTIAL_EFFECTIVENESSES`, so the quick study's two
-  instants fly 25 % and 50 % only): the detector must find how much, not only
-  that (its estimate is in each outcome);
+- a partial failure leaves 25 %, 50 % or 75 % effectiveness
+  (:data:`PARTIAL_EFFECTIVENESSES`), taken in turn along the instants and on
+  from case to case, so every effectiveness fails at every instant (and the
+  quick study's two instants still fly all three): the detector must find how
+  much, not only that (its estimate is in each outcome);
 - no surface limits in the plant nor in the detector's actuator model (the
   thesis cases fly without them; ``make_detector(limits=True)`` models them);
 - a false alarm is a detection in a healthy run, or one before the failure
   in a failed run; a miss, a failed run with no detection by its end;
+- isolated means the right surface and kind, where a surface stuck within the
+  detector's trim resolution of trim and the same surface floating count as one
+  kind: in the thesis' model (Eq. 2-41) a floating surface is one held at trim,
+  so the two are the same aircraft to the data (``look_alike`` in each outcome,
+  counted apart in the summary);
 - no surface position sensors (analytical redundancy alone, as the issue asks
   first); ``surface_sensors=True`` flies the same runs with the detector reading
   the six surface positions too, to measure what they gain.
@@ -40,7 +46,7 @@ import numpy as np
 from afti_fcs.core.cases import load_case
 from afti_fcs.core.detection.detector import make_detector
 from afti_fcs.core.disturbances import Disturbances
-from afti_fcs.core.failures import FAILURE_MODES, FailureKind, failure_mode
+from afti_fcs.core.failures import FAILURE_MODES, FailureKind, FailureMode, failure_mode
 from afti_fcs.core.indices import FLIGHT_CONDITIONS, MANEUVERS, ModelKind, OutputVariant, Surface
 from afti_fcs.core.runs import default_duration_s, simulate_case
 from afti_fcs.core.simulation import SimulationOptions
@@ -87,6 +93,9 @@ class StudyOutcome:
     confidence: float | None
     estimated_effectiveness: float | None = None
     """The effectiveness the detector named with a partial failure (None otherwise)."""
+    look_alike: bool = False
+    """Named the other of floating and stuck for a surface within the detector's trim resolution of trim
+    when it failed (:meth:`~afti_fcs.core.detection.kalman.FilterBank.trim_resolution_rad`): the same aircraft."""
 
     @property
     def false_alarm(self) -> bool:
@@ -102,8 +111,10 @@ class StudyOutcome:
 
     @property
     def isolated(self) -> bool:
-        """Detected after the failure as the right surface and kind."""
-        return self.run.failure is not None and not self.false_alarm and self.detected == self.run.failure
+        """Detected after the failure as the right surface and kind (floating and stuck at trim one kind)."""
+        if self.run.failure is None or self.detected is None or self.false_alarm:
+            return False
+        return self.detected == self.run.failure or self.look_alike
 
     @property
     def effectiveness_error(self) -> float | None:
@@ -138,11 +149,13 @@ def study_runs(*, quick: bool, flight_conditions: Sequence[str] = FLIGHT_CONDITI
     runs = [StudyRun(fc, m, None, None, seed) for fc, m in cases for seed in range(seeds)]
     instants = QUICK_INSTANTS_S if quick else FULL_INSTANTS_S
     seed = 10_000  # failed runs' seeds: apart from the healthy ones
-    for fc, m in cases:
+    for c, (fc, m) in enumerate(cases):
         for f in study_failures(quick):
             partial = FAILURE_MODES[f].kind is FailureKind.PARTIAL
             for i, t in enumerate(instants):
-                effectiveness = PARTIAL_EFFECTIVENESSES[i % len(PARTIAL_EFFECTIVENESSES)] if partial else None
+                # In turn along the instants and on from case to case: each effectiveness at each instant.
+                turn = (c + i) % len(PARTIAL_EFFECTIVENESSES)
+                effectiveness = PARTIAL_EFFECTIVENESSES[turn] if partial else None
                 runs.append(StudyRun(fc, m, f, t, seed, effectiveness))
                 seed += 1
     return runs
@@ -179,6 +192,9 @@ def fly(run: StudyRun, *, method: str, surface_sensors: bool = False) -> StudyOu
     detector.reset()
     result = simulate_case(case, options, detector=detector)
     detection = result.info["detection"]
+    look_alike = False
+    if detection is not None and mode is not None:
+        look_alike = _trim_look_alike(mode, detection.failure, result, detector.trim_resolution_rad)
     return StudyOutcome(
         run=run,
         flight_s=float(result.t_s[-1]),
@@ -186,7 +202,24 @@ def fly(run: StudyRun, *, method: str, surface_sensors: bool = False) -> StudyOu
         detection_time_s=None if detection is None else float(detection.time_s),
         confidence=None if detection is None else float(detection.confidence),
         estimated_effectiveness=None if detection is None else detection.failure.partial_effectiveness,
+        look_alike=look_alike,
     )
+
+
+def _trim_look_alike(true: FailureMode, named: FailureMode, result, resolution_rad: np.ndarray) -> bool:
+    """Whether ``named`` is the other of floating and stuck for ``true``'s surface, near trim when it failed.
+
+    Near: within ``resolution_rad`` (7,) of trim, by a stuck surface's jam, or a floating one's
+    deflection the sample before (it is NaN from the failure on).
+    """
+    kinds = {true.kind, named.kind}
+    if named.surface is not true.surface or kinds != {FailureKind.FLOATING, FailureKind.STUCK}:
+        return False
+    k = int(np.searchsorted(result.t_s, result.failure_time_s - 1e-9))
+    deflection = result.deflection[k, int(true.surface)]
+    if not np.isfinite(deflection):
+        deflection = result.deflection[max(k - 1, 0), int(true.surface)]
+    return bool(abs(deflection) <= resolution_rad[int(true.surface)])
 
 
 def _fly_all(
@@ -231,6 +264,7 @@ def summarize(outcomes: Iterable[StudyOutcome], *, method: str, surface_sensors:
                 "false_alarms": sum(o.false_alarm for o in mine),
                 "missed": sum(o.missed for o in mine),
                 "isolated": sum(o.isolated for o in mine),
+                "look_alike": sum(o.look_alike for o in mine),
                 "detection_latency_p50_s": _percentile(lat, 50),
                 "detection_latency_max_s": max(lat) if lat else None,
             })  # fmt: skip
@@ -245,6 +279,7 @@ def summarize(outcomes: Iterable[StudyOutcome], *, method: str, surface_sensors:
         "false_alarms": sum(o.false_alarm for o in outcomes),
         "missed": sum(o.missed for o in failed),
         "isolation_accuracy": (sum(o.isolated for o in detected) / len(detected)) if detected else None,
+        "look_alike_isolations": sum(o.look_alike for o in detected),
         "detection_latency_p50_s": _percentile(latencies, 50),
         "detection_latency_p95_s": _percentile(latencies, 95),
         "detection_latency_max_s": max(latencies) if latencies else None,
@@ -286,4 +321,5 @@ def outcome_dict(o: StudyOutcome) -> dict[str, object]:
     return {**asdict(o.run), "flight_s": o.flight_s, "detected": o.detected,
             "detection_time_s": o.detection_time_s, "confidence": o.confidence,
             "estimated_effectiveness": o.estimated_effectiveness, "false_alarm": o.false_alarm,
-            "missed": o.missed, "isolated": o.isolated, "latency_s": o.latency_s}  # fmt: skip
+            "missed": o.missed, "isolated": o.isolated, "look_alike": o.look_alike,
+            "latency_s": o.latency_s}  # fmt: skip
