@@ -46,12 +46,18 @@ glr:
   # resolution of trim (the jam whose one-sample signature reaches the isolation margin: 0.04-0.25 deg for
   # the tails, 0.21-0.95 deg for the flaperons without surface sensors), are one aircraft in the thesis'
   # model (Eq. 2-41: floating is held at trim): declared floating at once, with both kinds' posterior.
+  # Surface sensors separate the two, slowly (a stuck surface reads its jam, a floating one its trim):
+  # with them the resolution is what the 26 samples of the wait below tell together, 1 / sqrt(26) of the
+  # one-sample one (0.007-0.03 deg for the tails, 0.03-0.04 deg for the flaperons). With the one-sample
+  # resolution there, the full study named 8 of its 1512 failed runs floating that this names stuck, in
+  # 0.06-0.16 s.
   # Other kinds (a flaperon at 25 % against floating, a tail stuck at 2.2 deg against partial) separate
   # as the surface is commanded: wait up to 25 samples (0.5 s) for the margin, then declare the leading
   # kind with its lower confidence. 5 samples (the first choice) named 3 of 1512 such runs the wrong kind
   # in the full study (a flaperon at 25 % floating, twice; a tail stuck at 2.2 deg partial); 15 named them
-  # right, one with posterior 0.70; 25 all with posterior >= 0.99, and the thesis failure's latency is
-  # unchanged (it never waits). Floating and stuck both mean the controller must drop the surface.
+  # right, one with posterior 0.70; 25 all with posterior >= 0.99. The thesis failure's worst latency fell
+  # (260 -> 160 ms: a tail floating near trim no longer waits out the 5 samples). Floating and stuck both
+  # mean the controller must drop the surface.
   kind_wait_samples: 25
   # Losses of effectiveness nu = 1 - e a partial failure is tested at: its statistic is the largest of
   # these simple likelihood ratios, so each counts in the bound above (20 failures + 3 more grid losses

@@ -110,8 +110,8 @@ def _box_id(publisher: str) -> str:
 def publishers(topic: topics.Topic) -> tuple[str, ...]:
     """The boxes that publish ``topic``: its producers (a standby controller drawn as the controller).
 
-    /afti/ready has four: the recorder says on it that each topic it awaits has a publisher, the
-    controller and fdi_node that each of their inputs has.
+    /afti/ready has three boxes: the recorder says on it that each topic it awaits has a publisher,
+    the controller (and its standby) and fdi_node that each of their inputs has.
     """
     return tuple(_box_id(n) for n in topics.producers(topic) if n != topics.CONTROLLER_STANDBY)
 

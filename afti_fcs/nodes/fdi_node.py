@@ -53,6 +53,10 @@ N_Y = len(OUTPUT_NAMES)
 REALTIME_PENDING_SAMPLES = 50
 """Real time: samples of inputs kept while waiting for the rest of a sample (1 s at T = 0.02 s)."""
 
+COMMANDS_MISSING_SAMPLES = 50
+"""Measurements (1 s at T = 0.02 s) after which a detector that has had no command says why (a plant whose
+computation delay is 0 while the detector's is not sends none on /afti/applied_command)."""
+
 SENSORS_UNMATCHED_S = 5.0
 """Surface readings still without a publisher this long after start-up (s), the measurement's matched: say
 why (Fast DDS matches endpoints within a second here, or, after a missed discovery burst, at its next
@@ -84,6 +88,8 @@ class FdiNode(AftiNode):
         if self.surface_sensors:
             self.inputs = (*self.inputs, self.surfaces)
         self.rejected = 0
+        self.measured = 0  # measurements received
+        self.commanded = 0  # commands received (or, in real time with d > 0, what acted)
         self.taken = 0  # samples fed to the detector
         self.gaps = 0  # real time: times samples were missed
         self.hypotheses: tuple[str, ...] | None = None
@@ -164,6 +170,18 @@ class FdiNode(AftiNode):
             self._reject(exc, stamp)
             return
         k = self._index(stamp)
+        self.measured += 1
+        if (
+            self.command_topic is topics.APPLIED_COMMAND
+            and not self.commanded
+            and self.measured > COMMANDS_MISSING_SAMPLES
+        ):
+            self.get_logger().error(
+                f"{self.measured} measurements and no {topics.APPLIED_COMMAND.name}: plant_node says what acted "
+                "only in real time with computation_delay_s > 0; set plant_node's computation_delay_s as "
+                f"{self.get_name()}'s",
+                throttle_duration_sec=5.0,
+            )
         if k == 0 and self.mode is Mode.LOCKSTEP:
             self.status_pub.publish(FdiStatus().to_msg(0))  # sample 0: nothing to say yet
         self.measurements[k] = (outputs_from_si(values[:N_Y]), states_from_si(values[N_Y:]))
@@ -176,6 +194,7 @@ class FdiNode(AftiNode):
         except MessageError as exc:
             self._reject(exc, stamp)
             return
+        self.commanded += 1
         self.commands[self._index(stamp)] = command
         self._take()
 

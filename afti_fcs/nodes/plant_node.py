@@ -90,7 +90,7 @@ from afti_fcs.core.units import STATE_NAMES, SURFACE_NAMES, outputs_to_si, state
 from afti_fcs.nodes import specs
 from afti_fcs.nodes.base import AftiNode, Mode
 from afti_fcs.wire import topics
-from afti_fcs.wire.command_schedule import ON_TIME_TOLERANCE_S, ActingCommands, CommandSchedule, Overrun
+from afti_fcs.wire.command_schedule import ON_TIME_TOLERANCE_S, CommandSchedule, Overrun
 from afti_fcs.wire.command_timeout import CommandTimeout
 from afti_fcs.wire.lockstep import HELD, TICK_NAMES, Held, LockstepScheduler, sample_index, tick_position
 from afti_fcs.wire.messages import (
@@ -206,10 +206,8 @@ class PlantNode(AftiNode):
         self.line = CommandDelayLine(self.computation_delay_s, self.period_s, np.zeros(N_SURFACES))
         # Real time with d > 0: commands waiting for their instant s + d, and the overruns.
         self.schedule: CommandSchedule | None = None
-        self.applied: ActingCommands | None = None  # what acts from each command's instant: /afti/applied_command
         if self.mode is Mode.REALTIME and self.computation_delay_s > 0.0:
             self.schedule = CommandSchedule(self.computation_delay_s)
-            self.applied = ActingCommands(self.computation_delay_s, np.zeros(N_SURFACES))
         self._unreported_overruns = 0  # real time: overruns since the last command_overrun event
         self._unreported_lateness_s = 0.0
         self._overrun_event_s: float | None = None
@@ -227,6 +225,7 @@ class PlantNode(AftiNode):
         self.k = 0  # real time: samples taken
         self.frame = 0  # real time, d > 0: index of the last frame boundary sampled
         self.skipped_calls = 0  # real time, d > 0: sampling calls queued behind a late one, whose frame was ahead
+        self._applied_next = 0  # real time, d > 0: the next sample whose applied command is to be said
         self._monotonic = time.monotonic  # the wait for a frame boundary gives up by it (a test may set it)
         # Real time, d > 0: segments (t0, t1, x at t0, command, x at t1) integrated ahead of the next sample.
         self._ahead: list[tuple[float, float, np.ndarray, np.ndarray, np.ndarray]] = []
@@ -372,6 +371,8 @@ class PlantNode(AftiNode):
             if self.schedule is None:
                 # d = 0: the new command acts from its arrival; integrate up to now with the old one.
                 self._advance_to(now)
+                if self.ended:
+                    return
                 self._accept_command(command, now)
             else:
                 # d > 0: it acts at its stamp + d (the state gets there at the next event), unless that has passed.
@@ -382,11 +383,6 @@ class PlantNode(AftiNode):
                 if overrun is not None:
                     self._on_overrun(overrun)
                 self._integrate_ahead()
-                # Then, off the loop's path, what acts from the command's instant (by the schedule's own rule):
-                # the detector must know an overrun's command never acted.
-                applied, _ = self.applied.observe(self.run_time_s(t_ns), command, now)
-                if not self.ended:
-                    self.applied_pub.publish(self.applied_cdr.encode(t_ns, applied))
 
     def _on_failure_status(self, msg: DiagnosticArray) -> None:
         try:
@@ -641,6 +637,8 @@ class PlantNode(AftiNode):
         if self.schedule is not None:
             for due_s, command in self.schedule.due_by(t_s):
                 self._integrate_to(due_s)
+                if self.ended:
+                    return  # departed on the way: nothing more is accepted or published
                 self._accept_command(command, max(due_s, self.t_state))
         self._integrate_to(t_s)
 
@@ -774,6 +772,8 @@ class PlantNode(AftiNode):
                 self._publish_surface_sensors(stamp, k)
         self.clock_pub.publish(Clock(clock=to_time(stamp)))
         self._publish_state_and_surfaces(stamp, t)
+        if self.schedule is not None:
+            self._publish_applied(t)
         if end is not None and t >= end - 1e-9:
             self._report_overruns()
             overruns = 0 if self.schedule is None else self.schedule.overruns
@@ -781,6 +781,18 @@ class PlantNode(AftiNode):
                 EventKind.RUN_COMPLETE, stamp, samples=self.k, late_samples=self.late_samples, command_overruns=overruns
             )
             self.finish(0)
+
+    def _publish_applied(self, t_s: float) -> None:
+        """Real time, d > 0: the output wrap-around of the newest sample j whose instant t_j + d has passed.
+
+        What acts from then: sample j's command if it came in time, else the one held, or the timeout's
+        fallback (the state is at ``t_s`` and the next command acts after it). The detector reads it.
+        A sample skipped by a late frame is not said (its command is not known any more): a gap.
+        """
+        j = int(np.floor((t_s - self.computation_delay_s) / self.period_s + 1e-9))
+        if j >= self._applied_next:
+            self._applied_next = j + 1
+            self.applied_pub.publish(self.applied_cdr.encode(self._stamp_of(j * self.period_s), self.timeout.command))
 
     def diagnostic_status(self) -> tuple[bytes, str, dict[str, object]]:
         """Run time, failure, command timeout, rejections, overruns and the command latency."""

@@ -33,7 +33,8 @@ from afti_fcs.wire.stop_signals import stop_on_signals
 _KNOWN = {t.name: t for t in topics.AFTI_TOPICS}
 
 LOOP_INPUTS: tuple[str, ...] = (
-    topics.MEASUREMENT.name, topics.SURFACE_SENSORS.name, topics.ACTUATOR_COMMAND.name, topics.REFERENCE.name,
+    topics.MEASUREMENT.name, topics.SURFACE_SENSORS.name, topics.ACTUATOR_COMMAND.name,
+    topics.APPLIED_COMMAND.name, topics.REFERENCE.name,
     topics.FAILURE.name, topics.FAILURE_STATUS.name, topics.TICK.name, topics.RUN_START.name, topics.READY.name,
     topics.DETECTION.name, topics.FDI_STATUS.name, topics.CLOCK_NAME,
 )  # fmt: skip

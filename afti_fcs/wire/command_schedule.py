@@ -22,46 +22,6 @@ ON_TIME_TOLERANCE_S = 1e-9
 """Run times are float sums of ns stamps: a command this close to its instant is on time."""
 
 
-def on_time(sample_time_s: float, arrival_s: float, delay_s: float) -> bool:
-    """Whether a command answering the sample at ``sample_time_s`` that arrived at ``arrival_s`` acts (run times, s)."""
-    return arrival_s <= sample_time_s + delay_s + ON_TIME_TOLERANCE_S
-
-
-class ActingCommands:
-    """Which command acts from each command's instant: itself if it came in time, else the one before.
-
-    What the plant says on /afti/applied_command (the output wrap-around), by the
-    rule :class:`CommandSchedule` drops late commands with (:func:`on_time`). A
-    failure detector that took every command as sent would expect the surfaces
-    to move where they did not: with surface sensors, a healthy surface would
-    look failed. A flight computer knows its own frame overruns; this is how the
-    emulation's detector knows them.
-
-    Parameters
-    ----------
-    delay_s : float
-        The computation delay d > 0 (s).
-    initial : numpy.ndarray
-        The command acting before any came (the trim: zeros).
-    """
-
-    def __init__(self, delay_s: float, initial: np.ndarray) -> None:
-        if not (np.isfinite(delay_s) and delay_s > 0.0):
-            raise ValueError(f"acting commands need a computation delay > 0 s, found {delay_s!r}")
-        self.delay_s = float(delay_s)
-        self.acting = np.array(initial, dtype=float)
-        self.held = 0
-        """Commands that came after their instant: the one before them acts instead."""
-
-    def observe(self, sample_time_s: float, command: np.ndarray, arrival_s: float) -> tuple[np.ndarray, bool]:
-        """The command acting from ``sample_time_s`` + d, and whether it is the one before (``command`` came late)."""
-        if on_time(sample_time_s, arrival_s, self.delay_s):
-            self.acting = np.array(command, dtype=float)
-            return self.acting, False
-        self.held += 1
-        return self.acting, True
-
-
 @dataclass(frozen=True)
 class Overrun:
     """A command that arrived after its instant at the surfaces (run times, s)."""
@@ -111,7 +71,7 @@ class CommandSchedule:
         returned. Late: it is dropped, counted, and the :class:`Overrun` returned.
         """
         due = sample_time_s + self.delay_s
-        if not on_time(sample_time_s, arrival_s, self.delay_s):
+        if arrival_s > due + ON_TIME_TOLERANCE_S:
             overrun = Overrun(sample_time_s, due, arrival_s)
             self.overruns += 1
             self.max_lateness_s = max(self.max_lateness_s, overrun.lateness_s)

@@ -529,3 +529,20 @@ def test_a_bad_detection_file_is_refused_naming_it(tmp_path, text, error, match)
     with pytest.raises(error, match=match) as info:
         read_detection_config(path)
     assert str(path) in str(info.value)
+
+
+def test_floating_and_a_jam_are_look_alikes_only_where_every_onset_left_puts_the_jam_near_trim():
+    """GLR's rule on its own: the stuck right tail's statistic over the onsets, and the jam each puts."""
+    detector = make_detector("glr", "0.9M")
+    names = [f.name for f in detector.failures]
+    stuck, floating = names.index("right_tail_stuck"), names.index("right_tail_floating")
+    resolution = detector.trim_resolution_rad[Surface.RIGHT_TAIL]
+    assert np.degrees(resolution) == pytest.approx(0.12 * np.sqrt(7.0 / 25.0), abs=0.005)  # config/detection.yaml
+    kinds = np.array([stuck, floating])
+    detector._slot_llr[stuck, :3] = [30.0, 27.0, 10.0]  # onsets 0 and 1 within the margin (7) of the best
+    detector._jam_value[stuck, :3] = [0.5 * resolution, 0.9 * resolution, 5.0 * resolution]
+    assert detector._trim_look_alikes(kinds)  # the third onset is ruled out by the data
+    detector._jam_value[stuck, 1] = 1.5 * resolution
+    assert not detector._trim_look_alikes(kinds)  # an onset the data allows puts the jam off trim
+    partial = names.index("right_tail_partial")
+    assert not detector._trim_look_alikes(np.array([stuck, floating, partial]))  # a third kind may separate

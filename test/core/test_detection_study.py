@@ -141,12 +141,12 @@ def test_a_jam_well_off_trim_is_not_a_look_alike():
     assert out.detected == "right_tail_stuck" and out.isolated and not out.look_alike
 
 
-def test_a_jam_the_onsets_leave_off_trim_is_not_taken_for_floating():
-    """0.6M g command, canard jammed at -0.19 deg 0.5 s in, surface sensors on (trim resolution 0.15 deg).
+def test_with_surface_sensors_a_jam_near_trim_is_told_from_floating():
+    """0.6M g command, canard jammed at -0.19 deg 0.5 s in (0.05 deg the sample before), surface sensors on.
 
-    The sample before, the canard was at 0.05 deg: an onset one sample early puts the jam within the
-    resolution, and floating ties with it. The onset the data also allows puts it beyond: so the detector
-    waits for the kinds to separate and names it stuck (it once named it floating at once).
+    The sensors read the jam every sample, so over the kind wait they tell it from trim to 0.03 deg: the
+    detector waits for the kinds to separate and names it stuck. With the one-sample resolution (0.15 deg)
+    and an onset a sample early it once named it floating at once.
     """
     run = StudyRun("0.6M", "g_command", "canard_stuck", 0.5, 10_411)
     out = fly(run, method="glr", surface_sensors=True)

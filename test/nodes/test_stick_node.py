@@ -239,7 +239,7 @@ def test_realtime_publishes_the_blend_every_period(ros_env, tmp_path, make_probe
     """Real time, topic input: after /afti/run_start the reference follows a 0.5 g stick."""
     probe = make_probe(subscribe=AFTI_TOPICS)
     joy_pub = probe.publisher(topics.STICK)
-    start_pub = probe.publisher(topics.RUN_START)
+    start_pub = make_probe(topics.PLANT_NODE).publisher(topics.RUN_START)  # the run start only from the plant
     params = {"mode": "realtime", "use_sim_time": "false", "stick_source": "topic"}
     proc = _start_stick_node(ros_env, tmp_path / "stick_node.log", **params)
     processes.append(proc)

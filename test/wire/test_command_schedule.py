@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from afti_fcs.wire.command_schedule import ActingCommands, CommandSchedule, Overrun
+from afti_fcs.wire.command_schedule import CommandSchedule, Overrun
 
 T = 0.02
 C1 = np.array([0.01, -0.02, 0.03, -0.04, 0.05, -0.06, 0.07])
@@ -64,26 +64,3 @@ def test_a_schedule_needs_a_positive_delay(delay_s):
     # d = 0 in real time means "acts on arrival": the plant does not schedule then.
     with pytest.raises(ValueError, match="computation delay > 0 s"):
         CommandSchedule(delay_s)
-
-
-def test_a_watcher_of_the_commands_takes_a_late_one_as_the_plant_does():
-    """ActingCommands and CommandSchedule apply one rule: a command after its instant never acts."""
-    d = 0.02
-    schedule, watcher = CommandSchedule(d), ActingCommands(d, np.zeros(2))
-    arrivals = [(0.00, 0.005), (0.02, 0.045), (0.04, 0.045), (0.06, 0.08 + 1e-10), (0.08, 0.10 + 1e-6)]
-    acting = []
-    for i, (t, arrival) in enumerate(arrivals):
-        command = np.full(2, float(i + 1))
-        late = schedule.offer(t, command, arrival) is not None
-        seen, held = watcher.observe(t, command, arrival)
-        assert held == late
-        acting.append(seen[0])
-    # The second came 5 ms after its instant and the last 1 us after: the one before each acts instead.
-    # The fourth is within the tolerance of its instant: on time.
-    assert acting == [1.0, 1.0, 3.0, 4.0, 4.0]
-    assert watcher.held == schedule.overruns == 2
-
-
-def test_a_watcher_needs_a_computation_delay():
-    with pytest.raises(ValueError, match="computation delay > 0"):
-        ActingCommands(0.0, np.zeros(7))

@@ -57,7 +57,9 @@ thesis' model, a floating surface being one held at trim (Eq. 2-41), and differ 
 the first samples only by a constant force and moment that the filter's gust states
 absorb: the detection names the surface floating at once, with both kinds' posterior,
 where the jam is near trim at every onset the data allows (those whose statistic is
-within the margin of the best: an onset a sample off may leave the jam off trim).
+within the margin of the best: an onset a sample off may leave the jam off trim). With
+surface sensors the two do separate, slowly (a stuck surface reads its jam, a floating
+one its trim): there the resolution is what the kind wait's samples tell together.
 Other kinds may separate as the surface is commanded: the detector waits up to
 ``kind_wait_samples`` for the margin, then declares the leading kind with the lower
 confidence its posterior then has. (Floating and stuck both mean the controller
@@ -189,7 +191,12 @@ class GLRDetector(FailureDetector):
         self._same_surface = surfaces[:, None] == surfaces[None, :]
         self._floating = np.array([f.kind is FailureKind.FLOATING for f in failures])
         self.trim_resolution_rad = self.filter.trim_resolution_rad(settings.isolation_margin)
-        """(7,) per surface: a jam within this of trim is the floating surface to the data (rad; see _decide)."""
+        """(7,) per surface: a jam within this of trim is the floating surface to the data (rad; see _decide).
+        Without surface sensors what one sample tells (later ones add nothing: the gust states absorb a
+        constant force); with them, what the kind wait's samples tell together (a sensor reads the jam
+        in each: 1 / sqrt(kind_wait_samples + 1) of it)."""
+        if self.surface_sensors:
+            self.trim_resolution_rad = self.trim_resolution_rad / np.sqrt(settings.kind_wait_samples + 1.0)
         self._reset()
 
     def _reset(self) -> None:
@@ -316,8 +323,8 @@ class GLRDetector(FailureDetector):
             return self._declare(best, g)
         if np.all((lead >= margin) | self._same_surface[best]):
             # The surface is isolated, its kinds are not (yet). Floating and stuck within the
-            # trim resolution are one aircraft to the data: declare floating now, with both
-            # kinds' posterior. Other look-alikes may still separate: wait for them.
+            # trim resolution are one aircraft to the data: declare floating, with both kinds'
+            # posterior. Other look-alikes may still separate: wait for them.
             kinds = np.append(np.flatnonzero(lead < margin), best)  # its kinds within the margin
             if self._trim_look_alikes(kinds):
                 floating_index = int(kinds[self._floating[kinds]][0])

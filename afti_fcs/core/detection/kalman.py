@@ -198,7 +198,7 @@ class FilterBank:
         """
         G = self.feedthrough[0]
         info = np.einsum("mj,mp,pj->j", G, self.S_inv[0, self._last], G)
-        with np.errstate(divide="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore"):
             return np.sqrt(2.0 * float(log_likelihood_ratio) / info)
 
     def reset(self) -> None:

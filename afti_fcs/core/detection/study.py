@@ -264,7 +264,7 @@ def summarize(outcomes: Iterable[StudyOutcome], *, method: str, surface_sensors:
                 "false_alarms": sum(o.false_alarm for o in mine),
                 "missed": sum(o.missed for o in mine),
                 "isolated": sum(o.isolated for o in mine),
-                "look_alike": sum(o.look_alike for o in mine),
+                "look_alike": sum(o.look_alike and o.isolated for o in mine),
                 "detection_latency_p50_s": _percentile(lat, 50),
                 "detection_latency_max_s": max(lat) if lat else None,
             })  # fmt: skip
