@@ -206,8 +206,9 @@ ACTUATOR_COMMAND = Topic(
 APPLIED_COMMAND = Topic(
     "/afti/applied_command", JOINT_STATE, SAMPLE_QOS, PLANT_NODE,
     "real time with computation_delay_s > 0 only: the command acting on the 7 effectors from t_k + d (rad; "
-    "thrust dT) in position, stamped t_k: the controller's command of sample k if it came by then, else the "
-    "one held (an overrun). The flight computer's output wrap-around: fdi_node reads its commands here",
+    "thrust dT) in position, stamped t_k, said at the next frame: the controller's command of sample k if it "
+    "came by then, else the one held (an overrun) or the command timeout's fallback. The flight computer's "
+    "output wrap-around: fdi_node reads its commands here",
     frame_id=SURFACES_FRAME,
 )  # fmt: skip
 REFERENCE = Topic(
