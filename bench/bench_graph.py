@@ -17,8 +17,10 @@ printed beside the paced floor and as a ratio to it. From the recording and /pro
 
 Then the same run once more with two busy-loop processes hogging both cores
 (started and ended here): did the loop stay stable? Last, the lockstep
-real-time factor of a 10 s case (simulated s per wall s) and its time per
-sample against the floor's round trip. The real-time scenario is the real-time
+real-time factor of a 10 s case with the recorder (simulated s per wall s;
+the median of ``--lockstep-runs``, interleaved) on the normal scheduler and
+with the plant and the controller on SCHED_FIFO, and its time per sample
+against the floor's round trip. The real-time scenario is the real-time
 demo's (config/params/demo/g_command_failure_realtime.yaml: 0.9M, a frame of
 computation delay with the delay-tolerant design, right tail fails at 2 s, gain
 swap 0.1 s later) with the g command as a doublet, so the aircraft returns to trim.
@@ -43,6 +45,7 @@ import yaml
 from afti_fcs.core.data_files import config_dir
 from afti_fcs.core.scenario import thesis_magnitude
 from afti_fcs.graph.demo import STOP_ORDER, check_exits, diverged, recorded_graph
+from afti_fcs.graph.params_files import REALTIME_PRIORITY
 from afti_fcs.recording.reader import open_recording
 from afti_fcs.recording.runs import load_run
 from afti_fcs.wire import topics
@@ -236,12 +239,23 @@ def realtime_run(
     }
 
 
-def lockstep_factor(duration_s: float, work: Path) -> tuple[float, float]:
-    """(simulated s per wall s, wall s) of a lockstep run of ``duration_s`` simulated seconds."""
+LOCKSTEP_SCHEDULERS = {
+    "cfs": {},
+    "fifo": {"plant_node": {"realtime_priority": str(REALTIME_PRIORITY)},
+             "controller_node": {"realtime_priority": str(REALTIME_PRIORITY)}},
+}  # fmt: skip
+"""The lockstep runs' schedulers: cfs the normal one (the params' default), fifo the loop's two ends on SCHED_FIFO
+(realtime_priority, as the real-time demo sets it; the other nodes and the recorder stay on the normal one)."""
+
+
+def lockstep_factor(duration_s: float, work: Path, scheduler: str = "cfs", tag: str = "") -> tuple[float, float]:
+    """(simulated s per wall s, wall s) of a recorded lockstep run of ``duration_s`` simulated seconds."""
     params = config_dir() / "params" / "cases" / "0.9M_g_command_healthy.yaml"
-    mcap = work / "lockstep.mcap"
+    mcap = work / f"lockstep_{scheduler}{tag}.mcap"
     overrides = {"plant_node": {"duration_s": str(duration_s)}}
-    graph = recorded_graph(params, mcap, work / "logs_lockstep", overrides=overrides)
+    for node, values in LOCKSTEP_SCHEDULERS[scheduler].items():
+        overrides[node] = {**overrides.get(node, {}), **values}
+    graph = recorded_graph(params, mcap, work / f"logs_lockstep_{scheduler}{tag}", overrides=overrides)
     graph.start()
     try:
         rc = graph.wait("plant_node", 600.0)
@@ -263,6 +277,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=600.0, help="real-time run length per executor (s)")
     parser.add_argument("--lockstep-duration", type=float, default=10.0, help="simulated length of the lockstep run")
+    parser.add_argument("--lockstep-runs", type=int, default=5, help="lockstep runs per scheduler (interleaved)")
     parser.add_argument("--executors", nargs="+", default=["single_threaded", "events"])
     parser.add_argument("--pings", type=int, default=2000, help="round trips of the floor's back-to-back ping-pong")
     parser.add_argument("--paced-pings", type=int, default=500, help="round trips of the floor's ping-pong paced at T")
@@ -319,12 +334,20 @@ def main() -> None:
                   f"{hogged['samples']} of {hogged['expected']}, period p99 {hogged['period_p99_ms']:.2f} ms, "
                   f"rtt p50/p99 {hogged['rtt_p50_ms']:.2f}/{hogged['rtt_p99_ms']:.2f} ms; "
                   f"the loop {'stayed stable' if hogged['stable'] else 'did NOT stay stable'}")  # fmt: skip
-        factor, wall = lockstep_factor(args.lockstep_duration, work)
-        per_sample_ms = wall / (args.lockstep_duration / T) * 1e3
+        # Interleaved (cfs fifo cfs fifo ...): the host's noise falls on both alike; medians.
+        factors: dict[str, list[float]] = {name: [] for name in LOCKSTEP_SCHEDULERS}
+        for i in range(args.lockstep_runs):
+            for name in LOCKSTEP_SCHEDULERS:
+                factors[name].append(lockstep_factor(args.lockstep_duration, work, name, tag=f"_{i}")[0])
         base = floor[args.executors[0]]["p50_ms"]
-        print(f"\nlockstep: {args.lockstep_duration:.0f} s simulated in {wall:.2f} s wall: real-time factor "
-              f"{factor:.1f}; {per_sample_ms:.3f} ms per sample = {per_sample_ms / base:.1f}x the floor's round trip "
-              f"({args.executors[0]}, {base:.3f} ms)")  # fmt: skip
+        print(f"\nlockstep, {args.lockstep_duration:.0f} s simulated with the recorder, {args.lockstep_runs} runs each "
+              f"(fifo: the plant and the controller on SCHED_FIFO {REALTIME_PRIORITY}):")  # fmt: skip
+        for name, values in factors.items():
+            factor = float(np.median(values))
+            per_sample_ms = T / factor * 1e3
+            print(f"  {name:5} real-time factor median {factor:5.1f} (runs {', '.join(f'{v:.1f}' for v in values)}); "
+                  f"{per_sample_ms:.3f} ms per sample = {per_sample_ms / base:.1f}x the floor's round trip "
+                  f"({args.executors[0]}, {base:.3f} ms)")  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -85,8 +85,9 @@ class AftiNode(Node):
         if follows_run_start and self.mode is Mode.REALTIME:
             # Only the plant's: a rogue t = 0 would shift every stamp this node reads and writes.
             self.run_start_sub = self.subscribe(topics.RUN_START, self._on_run_start_msg)
-        if self.mode is Mode.REALTIME and self.realtime_priority > 0:
-            # Now: the DDS threads that deliver the samples exist, and later ones inherit the policy.
+        if self.realtime_priority > 0:
+            # Now: the DDS threads that deliver the samples exist, and later ones inherit the policy. In
+            # lockstep too: the nodes block between messages, and the loop's ends then preempt the others.
             refused = set_realtime_priority(self.realtime_priority)
             if refused:
                 self.get_logger().warning(f"realtime_priority {self.realtime_priority} not applied: {refused}")

@@ -300,8 +300,10 @@ class ControllerNode(AftiNode):
             # Rejected, but the sample still needs its slot filled or the join would wait for ever:
             # the injector said nothing usable for k, so nothing changes (as the plant does).
             self._reject(exc, stamp_ns(msg.header.stamp))
-            status = FailureStatus(self.failure.name)
-        self._join("failure_status", stamp_ns(msg.header.stamp), status)
+            status = FailureStatus(self.failure.name)  # its own sample only: the span is not known
+        k = sample_index(stamp_ns(msg.header.stamp), self.period_ns)
+        for j in status.span(k):
+            self._sample_released(self.join.add("failure_status", j, status))
 
     def _on_fdi_status(self, msg: DiagnosticArray) -> None:
         try:

@@ -11,7 +11,9 @@ status carry, so the plant and the controller fly that one.
 
 Lockstep: it publishes /afti/failure/status for every sample j (healthy, or
 the failure if it happens before t_j+1), which the plant and the controller
-wait for, so they split the step at exactly the failure time. The status
+wait for, so they split the step at exactly the failure time. One message
+covers a run of samples with the same status (its ``samples`` key): one per
+tick while nothing changes, two at the failure. The status
 travels ahead of the tick: on tick k it is sent for the samples up to
 k + ``lockstep_lead_samples`` not sent yet (never past the run's last sample,
 which the tick carries), so the loop never waits for it. A sent status is a
@@ -25,6 +27,7 @@ the failure's period (scheduled) or at once (by hand), as without the lead.
 from __future__ import annotations
 
 import sys
+from dataclasses import replace
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from sensor_msgs.msg import JointState
@@ -105,8 +108,19 @@ class FailureInjectorNode(AftiNode):
         k = sample_index(stamp_ns(msg.header.stamp), self.period_ns)
         if self._scheduled_by(k):
             self._fail(self.failure_time_s, "scheduled")  # announced when the loop reaches it, as without the lead
-        for j in self.window.on_tick(k, *read_tick(msg)):
-            self.status_pub.publish(self._status(j).to_msg(j * self.period_ns))
+        for first, status in self._runs(self.window.on_tick(k, *read_tick(msg))):
+            self.status_pub.publish(status.to_msg(first * self.period_ns))
+
+    def _runs(self, samples: range) -> list[tuple[int, FailureStatus]]:
+        """(first sample, its status spanning the run) for each run of ``samples`` with the same status."""
+        runs: list[list] = []  # [first sample, the status of each, how many]
+        for j in samples:
+            status = self._status(j)
+            if runs and runs[-1][1] == status:
+                runs[-1][2] += 1
+            else:
+                runs.append([j, status, 1])
+        return [(first, replace(status, samples=n)) for first, status, n in runs]
 
     def on_run_start(self) -> None:
         """Real time: arm the one-shot timer of the scheduled failure."""

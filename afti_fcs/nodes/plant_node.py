@@ -391,7 +391,9 @@ class PlantNode(AftiNode):
             self.rejected += 1
             self.get_logger().warning(f"rejected: {exc}", throttle_duration_sec=1.0)
             status = HELD
-        self.lockstep.feed("failure_status", sample_index(stamp_ns(msg.header.stamp), self.period_ns), status)
+        k = sample_index(stamp_ns(msg.header.stamp), self.period_ns)
+        for j in range(k, k + 1) if status is HELD else status.span(k):  # a rejected one: its own sample
+            self.lockstep.feed("failure_status", j, status)
 
     def _on_failure_event(self, msg: DiagnosticArray) -> None:
         if self.mode is Mode.LOCKSTEP and self.use_injector:

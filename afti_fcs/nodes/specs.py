@@ -99,8 +99,9 @@ SAMPLING_TIME = ParameterSpec(
 # Opt-in: needs root or CAP_SYS_NICE; the real-time demo sets it for the plant and the controller.
 REALTIME_PRIORITY = ParameterSpec(
     "realtime_priority", P.INTEGER, 0,
-    "real time: SCHED_FIFO priority of every thread of the node (1-98; 0: the normal scheduler); needs root "
-    "or CAP_SYS_NICE, else a warning and the normal scheduler; ignored in lockstep",
+    "SCHED_FIFO priority of every thread of the node (1-98; 0: the normal scheduler); needs root or "
+    "CAP_SYS_NICE, else a warning and the normal scheduler; in real time it keeps the frame, in lockstep it "
+    "speeds the run (the loop's two ends no longer wait behind the recorder and the other nodes)",
     low=0, high=98,
 )  # fmt: skip
 COMMON = (USE_SIM_TIME, MODE, EXECUTOR, SAMPLING_TIME, REALTIME_PRIORITY)

@@ -229,21 +229,32 @@ class FailureEvent:
 
 @dataclass(frozen=True)
 class FailureStatus:
-    """The failure injector's answer to lockstep tick k (/afti/failure/status).
+    """The failure injector's lockstep status of a span of samples (/afti/failure/status).
+
+    Stamped t_k, it holds for samples k ... k + ``samples`` - 1: the injector
+    sends one message for each run of samples whose status is the same (one
+    per tick while healthy, two at the failure) instead of one per sample, so
+    the loop's two ends and the recorder take a tenth of the messages.
 
     Attributes
     ----------
     failure_type : str
         The failure the injector is armed with.
     failure : FailureEvent or None
-        The failure, once it has happened before t_k+1; None while healthy.
+        The failure, once it has happened before t_j+1 of the samples j covered; None while healthy.
+    samples : int
+        Samples covered, from the stamp's (1 .. :data:`MAX_SPAN_SAMPLES`; 1 when a sender, or a
+        recording made before spans, does not say).
     """
 
     failure_type: str
     failure: FailureEvent | None = None
+    samples: int = 1
 
     STATUS_NAME = FailureEvent.STATUS_NAME
     TOPIC = topics.FAILURE_STATUS
+    MAX_SPAN_SAMPLES = 1000
+    """Longest span accepted: the writers' history (no sender can send further ahead than a reader keeps)."""
 
     @property
     def failed(self) -> bool:
@@ -251,11 +262,12 @@ class FailureStatus:
         return self.failure is not None
 
     def to_msg(self, stamp: int) -> DiagnosticArray:
-        """The status message of tick ``stamp`` (ns)."""
+        """The status message of the span from sample ``stamp`` (ns)."""
         if self.failure is None:
             values: dict[str, object] = {"failed": False, "failure_type": self.failure_type, "time_s": "none"}
+            values["samples"] = self.samples
             return _array_msg(self.TOPIC, stamp, self.STATUS_NAME, "healthy", values)
-        values = {"failed": True, **self.failure.values()}
+        values = {"failed": True, **self.failure.values(), "samples": self.samples}
         message = self.failure.failure.description
         return _array_msg(self.TOPIC, stamp, self.STATUS_NAME, message, values, level=DiagnosticStatus.ERROR)
 
@@ -264,9 +276,16 @@ class FailureStatus:
         """The record of a status message."""
         v = _Values(_first_status(msg, topic), topic)
         failure_type = _check_failure_type(v.text("failure_type"), topic)
+        samples = v.integer("samples", default="1")
+        if not 1 <= samples <= cls.MAX_SPAN_SAMPLES:
+            raise MessageError(f"{topic}: key 'samples' must be 1 .. {cls.MAX_SPAN_SAMPLES}, found {samples}")
         if v.text("failed") != "true":
-            return cls(failure_type)
-        return cls(failure_type, FailureEvent.from_values(v, topic))
+            return cls(failure_type, samples=samples)
+        return cls(failure_type, FailureEvent.from_values(v, topic), samples)
+
+    def span(self, k: int) -> range:
+        """The sample indices this status covers when stamped at sample ``k``."""
+        return range(k, k + self.samples)
 
 
 # -- the detector ----------------------------------------------------------------------------------

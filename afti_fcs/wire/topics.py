@@ -246,6 +246,7 @@ FAILURE = Topic(
 FAILURE_STATUS = Topic(
     "/afti/failure/status", DIAGNOSTIC_ARRAY, SAMPLE_QOS, FAILURE_INJECTOR_NODE,
     "lockstep only: the injector's status of sample k (healthy, or the failure if it happens before t_k+1), "
+    "one message for each run of samples with the same status (key samples: how many, from the stamp's), "
     "sent up to lockstep_lead_samples ahead of the tick so the loop never waits for it",
     frame_id="afti_surface_failure",
 )  # fmt: skip

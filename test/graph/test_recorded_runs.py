@@ -18,14 +18,14 @@ from afti_fcs.recording.runs import load_run
 from afti_fcs.reports.comparison import differences
 from afti_fcs.wire import topics
 from afti_fcs.wire.messages import stamp_ns
-from afti_fcs.wire.records import FailureEvent
+from afti_fcs.wire.records import FailureEvent, FailureStatus
 
 # The launcher passes this process's environment on to the nodes: ros_environ gives it the test's domain.
 pytestmark = [pytest.mark.graph, pytest.mark.usefixtures("ros_environ")]
 
 PER_SAMPLE = (
     topics.MEASUREMENT, topics.STATE, topics.SURFACES, topics.ACTUATOR_COMMAND, topics.REFERENCE,
-    topics.ERROR, topics.INTEGRATOR, topics.TIMING, topics.FAILURE_STATUS,
+    topics.ERROR, topics.INTEGRATOR, topics.TIMING,
 )  # fmt: skip
 
 
@@ -43,6 +43,14 @@ def test_twenty_second_lockstep_run_is_recorded_without_loss(tmp_path):
     samples = int(round(20.0 / 0.02)) + 1  # k = 0..1000: the plant publishes each per-sample topic once per k
     for topic in PER_SAMPLE:
         assert counts.get(topic.name) == samples, topic.name
+    # The injector's status covers every sample once, a run of samples per message: one per tick here (healthy).
+    covered = []
+    for _r, m in rec.decoded(topics.FAILURE_STATUS.name):
+        status = FailureStatus.from_msg(m)
+        assert not status.failed
+        covered += status.span(round(stamp_ns(m.header.stamp) / 20_000_000))
+    assert covered == list(range(samples))
+    assert counts.get(topics.FAILURE_STATUS.name) <= samples // 10 + 2
     assert counts.get(topics.GAINS.name) == 1  # healthy run: the start-up gain set only
     assert counts.get(topics.RUN_START.name) == 1
     # The tick every 10th sample (lockstep_tick_samples), t = 0, 0.2, ..., 20 s, and yet nothing waited for it.
@@ -53,7 +61,7 @@ def test_twenty_second_lockstep_run_is_recorded_without_loss(tmp_path):
     assert clock_s == [round(0.1 * i, 9) for i in range(201)]
     # Every stamped message of the graph has its topic's frame_id (test/recording/test_frames.py).
     frames = frames_of(run.mcap)
-    assert frames.keys() >= {t.name for t in PER_SAMPLE}
+    assert frames.keys() >= {t.name for t in (*PER_SAMPLE, topics.FAILURE_STATUS)}
     for name, seen in frames.items():
         assert seen == {_frame(name)}, name
 
@@ -70,6 +78,15 @@ def test_recorded_lockstep_failure_run_matches_the_batch_reference(tmp_path):
     for kind in ("run_start", "failure_applied", "failure_detected", "reconfigured", "run_complete"):
         assert kind in kinds
     assert ros.event_time("reconfigured") - ros.event_time("failure_applied") == pytest.approx(0.1, abs=1e-9)
+    # The status spans: healthy through sample 99, failed from sample 100 (failure_time_s 2.0 is before t_101).
+    failed_from = [
+        (round(stamp_ns(m.header.stamp) / 20_000_000), status.samples, status.failed)
+        for _r, m in open_recording(flown.mcap).decoded(topics.FAILURE_STATUS.name)
+        for status in [FailureStatus.from_msg(m)]
+    ]
+    covered = [j for k, n, _f in failed_from for j in range(k, k + n)]
+    assert covered == list(range(ros.result.t_s.size))
+    assert {j for k, n, f in failed_from if f for j in range(k, k + n)} == set(range(100, ros.result.t_s.size))
     # The typed records: the controller's announcements and the injector's failure, as the recorder kept them,
     # are the records the batch export writes for the same scenario (Tables 5-1/5-2 gains, bit for bit).
     assert [g.model for g in ros.gain_sets] == ["healthy", "failed"]

@@ -74,6 +74,18 @@ def test_failure_status_round_trip_healthy_and_failed():
     assert back == failed and back.failed and not healthy.failed
 
 
+def test_a_failure_status_spans_a_run_of_samples_and_an_older_one_its_own():
+    span = FailureStatus("right_tail_floating", samples=10)
+    back = FailureStatus.from_msg(_through_cdr(span.to_msg(200_000_000)))
+    assert back == span and back.span(10) == range(10, 20)
+    older = span.to_msg(0)
+    older.status[0].values = [kv for kv in older.status[0].values if kv.key != "samples"]
+    assert FailureStatus.from_msg(_through_cdr(older)).span(3) == range(3, 4)
+    for bad in (0, FailureStatus.MAX_SPAN_SAMPLES + 1):
+        with pytest.raises(MessageError, match="key 'samples' must be 1 .. 1000, found"):
+            FailureStatus.from_msg(FailureStatus("right_tail_floating", samples=bad).to_msg(0))
+
+
 def test_a_partial_failure_event_and_status_carry_its_effectiveness():
     event = FailureEvent("right_tail_partial", 2.0, "scheduled", effectiveness=0.8)
     msg = _through_cdr(event.to_msg(2_000_000_000))

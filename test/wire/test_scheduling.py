@@ -72,3 +72,27 @@ def test_a_refused_request_says_why(monkeypatch, tmp_path):
     monkeypatch.setattr("afti_fcs.wire.scheduling.CPU_DMA_LATENCY", tmp_path / "no_such_device")
     hold = WakeupLatencyHold(0)
     assert not hold.held and "does not exist" in hold.refused
+
+
+NODE_CHILD = """
+import json, os, sys
+import rclpy
+from afti_fcs.nodes.command_node import CommandNode
+rclpy.init(args=["--ros-args", "-p", "mode:=lockstep", "-p", "use_sim_time:=true",
+                 "-p", "flight_condition:=0.9M", "-p", "maneuver:=g_command", "-p", "realtime_priority:=15"])
+node = CommandNode()
+print(json.dumps({"policy": os.sched_getscheduler(0), "priority": os.sched_getparam(0).sched_priority,
+                  "fifo": os.SCHED_FIFO}))
+node.destroy_node()
+rclpy.shutdown()
+"""
+
+
+@pytest.mark.graph  # an rclpy context on the test's domain
+@pytest.mark.skipif(os.geteuid() != 0, reason="SCHED_FIFO needs root (or CAP_SYS_NICE)")
+def test_a_lockstep_node_with_a_realtime_priority_runs_on_sched_fifo(ros_env):
+    # Lockstep too (it speeds the run: docs/time_and_scheduling.md); before, the priority was real time only.
+    out = subprocess.run([sys.executable, "-c", NODE_CHILD], capture_output=True, text=True, env=ros_env, timeout=60)
+    assert out.returncode == 0, out.stderr[-2000:]
+    got = json.loads(out.stdout.strip().splitlines()[-1])
+    assert got["policy"] == got["fifo"] and got["priority"] == 15
