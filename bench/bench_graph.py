@@ -3,7 +3,9 @@
 Not a test: it prints figures. First the floor: a bare two-process rclpy
 ping-pong of a measurement-sized JointState (14 values) with each executor,
 back to back (both processes hot) and paced at one ping per T, as the loop
-sends its messages (both processes idle in between). Then, for each executor
+sends its messages (both processes idle in between), the paced one once more
+as the real-time loop runs (both ends on SCHED_FIFO, the idle CPUs polling:
+the floor its fifo runs are measured against). Then, for each executor
 (SingleThreadedExecutor and rclpy's EventsExecutor), a real-time run of the
 real-time demo's scenario with all nodes and the recorder; every latency is
 printed beside the paced floor and as a ratio to it. From the recording and /proc:
@@ -50,6 +52,7 @@ from afti_fcs.recording.reader import open_recording
 from afti_fcs.recording.runs import load_run
 from afti_fcs.wire import topics
 from afti_fcs.wire.given_parameters import parameters_for
+from afti_fcs.wire.scheduling import WakeupLatencyHold, set_realtime_priority
 from afti_fcs.wire.topics import CONTROL_NODES
 
 T = 0.02
@@ -60,6 +63,7 @@ import sys, rclpy, rclpy.executors
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
+from afti_fcs.wire.scheduling import set_realtime_priority
 from afti_fcs.wire.startup import make_executor
 rclpy.init()
 executor = make_executor(sys.argv[1])  # before the node: the Jazzy EventsExecutor serves only later nodes
@@ -68,6 +72,7 @@ qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 pub = node.create_publisher(JointState, "/bench/pong", qos)
 node.create_subscription(JointState, "/bench/ping", pub.publish, qos)
 executor.add_node(node)
+set_realtime_priority(int(sys.argv[2]))  # as a node does, once its DDS threads exist (0: left alone)
 print("ready", flush=True)
 try:
     while rclpy.ok():
@@ -78,11 +83,22 @@ except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
 """The far end of the ping-pong: echoes every /bench/ping on /bench/pong."""
 
 
-def pingpong(executor: str, count: int, period_s: float = 0.0) -> dict[str, float]:
+def _normal_scheduler() -> None:
+    """Every thread of this process back on the normal scheduler (after a ping-pong on SCHED_FIFO)."""
+    for task in Path("/proc/self/task").iterdir():
+        try:
+            os.sched_setscheduler(int(task.name), os.SCHED_OTHER, os.sched_param(0))
+        except OSError:
+            continue  # the thread ended meanwhile
+
+
+def pingpong(executor: str, count: int, period_s: float = 0.0, *, as_the_loop: bool = False) -> dict[str, float]:
     """Round trip (ms) of a measurement-sized JointState through a second process, both on ``executor``.
 
     ``period_s`` 0: back to back, each ping as soon as the last pong came (both processes stay hot);
     otherwise one ping at the start of each period, as the loop samples (both processes idle in between).
+    ``as_the_loop``: both ends on SCHED_FIFO and the idle CPUs polling, as the real-time demo runs its
+    plant and controller (realtime_priority, cpu_wakeup_latency_us 0); needs root, else as without.
     """
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
@@ -93,7 +109,9 @@ def pingpong(executor: str, count: int, period_s: float = 0.0) -> dict[str, floa
 
     from afti_fcs.wire.messages import MEASUREMENT_NAMES, joint_state
 
-    echo = subprocess.Popen([sys.executable, "-c", ECHO, executor], stdout=subprocess.PIPE, text=True)
+    priority = REALTIME_PRIORITY if as_the_loop else 0
+    echo = subprocess.Popen([sys.executable, "-c", ECHO, executor, str(priority)], stdout=subprocess.PIPE, text=True)
+    hold = WakeupLatencyHold(0) if as_the_loop else None
     try:
         echo.stdout.readline()  # "ready"
         context = rclpy.Context()
@@ -106,6 +124,7 @@ def pingpong(executor: str, count: int, period_s: float = 0.0) -> dict[str, floa
         pub = node.create_publisher(JointState, "/bench/ping", qos)
         node.create_subscription(JointState, "/bench/pong", lambda _m: got.append(time.perf_counter_ns()), qos)
         spin.add_node(node)
+        set_realtime_priority(priority)  # undone below: the benchmark itself goes on on the normal scheduler
         deadline = time.monotonic() + 30.0
         while pub.get_subscription_count() < 1 or node.count_publishers("/bench/pong") < 1:
             spin.spin_once(timeout_sec=0.05)
@@ -127,6 +146,10 @@ def pingpong(executor: str, count: int, period_s: float = 0.0) -> dict[str, floa
         node.destroy_node()
         context.try_shutdown()
     finally:
+        if priority:
+            _normal_scheduler()
+        if hold is not None:
+            hold.release()
         echo.terminate()
         echo.wait(10)
     values = np.array(rtt)
@@ -290,14 +313,18 @@ def main() -> None:
     # The loop's own pacing: one message per period, each after the processes sat idle (on this KVM
     # guest a hop after 20 ms idle costs several times a back-to-back one, even with idle CPUs polling).
     paced = {e: pingpong(e, args.paced_pings, period_s=T) for e in args.executors}
+    # And as the real-time loop runs (SCHED_FIFO, idle CPUs polling): the floor of the fifo runs.
+    paced_loop = {e: pingpong(e, args.paced_pings, period_s=T, as_the_loop=True) for e in args.executors}
     print(
         f"\nfloor: bare two-process JointState ping-pong, back to back ({args.pings} round trips) and one per "
-        f"{T * 1e3:.0f} ms ({args.paced_pings}):"
+        f"{T * 1e3:.0f} ms ({args.paced_pings}), the latter also as the loop runs (SCHED_FIFO {REALTIME_PRIORITY}, "
+        "cpu_dma_latency 0):"
     )
     for e in args.executors:
         print(
             f"  {e:16} back to back p50 {floor[e]['p50_ms']:.3f} ms, p99 {floor[e]['p99_ms']:.3f} ms; "
-            f"paced p50 {paced[e]['p50_ms']:.3f} ms, p99 {paced[e]['p99_ms']:.3f} ms"
+            f"paced p50 {paced[e]['p50_ms']:.3f} ms, p99 {paced[e]['p99_ms']:.3f} ms; "
+            f"paced as the loop p50 {paced_loop[e]['p50_ms']:.3f} ms, p99 {paced_loop[e]['p99_ms']:.3f} ms"
         )
     with tempfile.TemporaryDirectory(prefix="afti_bench_") as tmp:
         work = Path(tmp)
@@ -306,14 +333,15 @@ def main() -> None:
             results.append(realtime_run(args.executors[-1], args.duration, work, tag="_cfs", priority=0))
         print(f"\nreal time, {args.duration:.0f} s per executor ({REALTIME_PARAMS.name}, all nodes + recorder);")
         print("fifo: the plant and the controller on SCHED_FIFO 50 (realtime_priority), cfs: the normal scheduler;")
-        print("latencies in ms and (x) as a ratio to the paced floor's (one ping per T) of the same executor:")
+        print("latencies in ms and (x) as a ratio to the paced floor's (one ping per T) of the same executor,")
+        print("for the fifo runs the floor paced as the loop runs:")
         header = (
             f"{'run':16} {'samples':>8} {'expected':>8} {'p50 ms':>7} {'p99 ms':>7} {'max ms':>7} "
             f"{'overruns':>8} {'out p50':>7} {'s2c p50':>16} {'s2c p99':>16} {'rtt p50':>16} {'rtt p99':>16} stable"
         )
         print(header)
         for r in results:
-            f = paced[r["executor"]]
+            f = (paced if r["label"].endswith("cfs") else paced_loop)[r["executor"]]
             print(f"{r['label']:16} {r['samples']:8d} {r['expected']:8d} {r['period_p50_ms']:7.2f} "
                   f"{r['period_p99_ms']:7.2f} {r['period_max_ms']:7.2f} {r['overruns']:8d} {r['out_p50_ms']:7.2f} "
                   f"{_ratio(r['s2c_p50_ms'], f['p50_ms'])} {_ratio(r['s2c_p99_ms'], f['p99_ms'])} "
