@@ -240,6 +240,13 @@ def realtime_run(
         if msg.status and msg.status[0].name == "afti_fcs/plant_node"
     ]
     last = next((d for d in reversed(plant_diag) if "command_latency_median_s" in d), {})
+    # Each control node's garbage-collector pauses, from its last status (the recorder is no AftiNode).
+    collector: dict[str, str] = {}
+    for _, msg in rec.decoded(topics.DIAGNOSTICS.name):
+        values = {kv.key: kv.value for kv in msg.status[0].values} if msg.status else {}
+        if "gc_max_pause_ms" in values:
+            node = msg.status[0].name.rpartition("/")[2]
+            collector[node] = f"{values['gc_full_collections']} full, max {float(values['gc_max_pause_ms']):.1f} ms"
     logs = [(work / f"logs_{executor}{tag}" / f"{name}.log") for name in ("plant_node", "controller_node")]
     refused = any("not applied" in log.read_text(errors="replace") for log in logs if log.exists())
     fifo = priority != 0 and not refused
@@ -259,6 +266,7 @@ def realtime_run(
         "rtt_p99_ms": float(last.get("command_latency_p99_s", "nan")) * 1e3,
         "cpu": {name: cpu.get(name, 0.0) / wall[name] * 100.0 for name in graph.processes},
         "stable": not diverged(run),
+        "gc": collector,
     }
 
 
@@ -300,7 +308,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=600.0, help="real-time run length per executor (s)")
     parser.add_argument("--lockstep-duration", type=float, default=10.0, help="simulated length of the lockstep run")
-    parser.add_argument("--lockstep-runs", type=int, default=5, help="lockstep runs per scheduler (interleaved)")
+    parser.add_argument(
+        "--lockstep-runs", type=int, default=5, help="lockstep runs per scheduler (interleaved; 0: none)"
+    )
     parser.add_argument("--executors", nargs="+", default=["single_threaded", "events"])
     parser.add_argument("--pings", type=int, default=2000, help="round trips of the floor's back-to-back ping-pong")
     parser.add_argument("--paced-pings", type=int, default=500, help="round trips of the floor's ping-pong paced at T")
@@ -354,6 +364,9 @@ def main() -> None:
                 f"  {r['label']:16} whole graph {total:.0f}%: "
                 + ", ".join(f"{n} {c:.0f}%" for n, c in r["cpu"].items())
             )
+        print("\ngarbage collections per node (generation 2, which walk every unfrozen object; longest pause):")
+        for r in results:
+            print(f"  {r['label']:16} " + "; ".join(f"{n} {g}" for n, g in sorted(r["gc"].items())))
         if not args.no_hogs:
             executor = args.executors[-1]
             with Hogs() as hogs:
@@ -362,6 +375,8 @@ def main() -> None:
                   f"{hogged['samples']} of {hogged['expected']}, period p99 {hogged['period_p99_ms']:.2f} ms, "
                   f"rtt p50/p99 {hogged['rtt_p50_ms']:.2f}/{hogged['rtt_p99_ms']:.2f} ms; "
                   f"the loop {'stayed stable' if hogged['stable'] else 'did NOT stay stable'}")  # fmt: skip
+        if not args.lockstep_runs:
+            return
         # Interleaved (cfs fifo cfs fifo ...): the host's noise falls on both alike; medians.
         factors: dict[str, list[float]] = {name: [] for name in LOCKSTEP_SCHEDULERS}
         for i in range(args.lockstep_runs):

@@ -32,6 +32,7 @@ from afti_fcs.core.errors import ConfigError
 from afti_fcs.nodes.specs import Mode
 from afti_fcs.recording.reader import message_class
 from afti_fcs.wire import topics
+from afti_fcs.wire.collector import CollectorPauses
 from afti_fcs.wire.messages import diagnostic_array, stamp_ns
 from afti_fcs.wire.parameters import NodeParameters, declare
 from afti_fcs.wire.records import EventKind, RunEvent
@@ -77,6 +78,8 @@ class AftiNode(Node):
             DiagnosticArray, topics.DIAGNOSTICS.relative, topics.DIAGNOSTICS.qos
         )
         self.create_wall_timer(1.0, self._publish_diagnostics)
+        # Garbage-collector pauses in this process (start-up objects are frozen before the run: collector.py).
+        self.collector = CollectorPauses()
         self.sender_checks: list[tuple[SenderCheck, Callable[[Any], None]]] = []
         self._held_timer: Any = None
         # t = 0 of the run: sim time 0 in lockstep; in real time the plant's /afti/run_start.
@@ -237,6 +240,8 @@ class AftiNode(Node):
     def _publish_diagnostics(self) -> None:
         level, message, values = self.diagnostic_status()
         values = {"mode": self.mode.value, "version": __version__, **values}
+        values["gc_full_collections"] = self.collector.full_collections
+        values["gc_max_pause_ms"] = round(self.collector.max_pause_s * 1e3, 3)
         intruders = sum(len(check.intruders) for check, _ in self.sender_checks)
         if intruders:
             values["intruders_refused"] = intruders
@@ -261,6 +266,7 @@ class AftiNode(Node):
 
     def destroy_node(self) -> None:
         """Wait (briefly) until reliable subscribers acknowledged what was sent, then destroy."""
+        self.collector.close()
         if self.context.ok():
             self._wait_acked()
         super().destroy_node()

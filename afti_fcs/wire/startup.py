@@ -37,6 +37,7 @@ from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
 from afti_fcs.core.errors import AftiError
+from afti_fcs.wire.collector import freeze_start_up
 from afti_fcs.wire.given_parameters import checked_arguments
 from afti_fcs.wire.parameters import NodeParameters, help_text
 from afti_fcs.wire.stop_signals import STOP_SIGNALS, stop_on_signals
@@ -169,6 +170,7 @@ def run_node(
                 executor = make_executor(executor_name)
                 node = factory()
             executor.add_node(node)
+            freeze_start_up()  # a full collection of the start-up objects held the loop 50-60 ms (collector.py)
             _spin(executor, node.context, stop)
         except ExternalShutdownException:
             pass
