@@ -34,6 +34,7 @@ swap 0.1 s later) with the g command as a doublet, so the aircraft returns to tr
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import subprocess
 import sys
@@ -124,7 +125,9 @@ def pingpong(executor: str, count: int, period_s: float = 0.0, *, as_the_loop: b
         pub = node.create_publisher(JointState, "/bench/ping", qos)
         node.create_subscription(JointState, "/bench/pong", lambda _m: got.append(time.perf_counter_ns()), qos)
         spin.add_node(node)
-        set_realtime_priority(priority)  # undone below: the benchmark itself goes on on the normal scheduler
+        refused = set_realtime_priority(priority)  # undone below: the benchmark goes on on the normal scheduler
+        if refused or (hold is not None and not hold.held):
+            raise RuntimeError(f"the floor as the loop runs needs root: {refused or hold.refused}")
         deadline = time.monotonic() + 30.0
         while pub.get_subscription_count() < 1 or node.count_publishers("/bench/pong") < 1:
             spin.spin_once(timeout_sec=0.05)
@@ -154,6 +157,48 @@ def pingpong(executor: str, count: int, period_s: float = 0.0, *, as_the_loop: b
         echo.wait(10)
     values = np.array(rtt)
     return {"p50_ms": float(np.median(values)), "p99_ms": float(np.percentile(values, 99))}
+
+
+PROBE = """
+import json, os, signal, sys, time
+from afti_fcs.wire.scheduling import set_realtime_priority
+refused = set_realtime_priority(int(sys.argv[1]))
+interval = float(sys.argv[2])
+late, stop = [], []
+signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
+print("ready", flush=True)
+while not stop:
+    due = time.monotonic() + interval
+    time.sleep(interval)
+    late.append((time.monotonic() - due, time.time()))
+late.sort(reverse=True)
+print(json.dumps({"refused": refused, "wakeups": len(late), "worst": late[:5],
+                  "over_5ms": sum(1 for d, _ in late if d > 0.005)}))
+"""
+"""A cyclictest-like probe of the host: sleeps ``interval`` s again and again on SCHED_FIFO above the loop and
+says how late it woke (s), with the wall time (s since the epoch) of its five latest wake-ups."""
+PROBE_PRIORITY = 60
+"""Above the loop's 50: a stall the probe sees is the machine's, not the loop's work."""
+
+
+class HostLatency:
+    """The probe (:data:`PROBE`) running beside a real-time run, for the duration of a ``with`` block."""
+
+    def __init__(self, interval_s: float = 0.001) -> None:
+        self.interval_s = interval_s
+        self.result: dict[str, object] = {}
+
+    def __enter__(self) -> HostLatency:
+        self.proc = subprocess.Popen(
+            [sys.executable, "-c", PROBE, str(PROBE_PRIORITY), str(self.interval_s)], stdout=subprocess.PIPE, text=True
+        )
+        self.proc.stdout.readline()  # "ready"
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.proc.terminate()
+        out, _ = self.proc.communicate(timeout=30)
+        self.result = json.loads(out.strip().splitlines()[-1]) if out.strip() else {}
 
 
 class Hogs:
@@ -204,27 +249,30 @@ def realtime_run(
         }
     )
     graph = recorded_graph(params, mcap, work / f"logs_{executor}{tag}", overrides=overrides, label=executor)
-    graph.start()
-    cpu0 = {name: (time.monotonic(), 0.0) for name in graph.processes}
-    cpu: dict[str, float] = {}
-    try:
-        deadline = time.monotonic() + duration_s + 120.0
-        while time.monotonic() < deadline and graph.processes["plant_node"].poll() is None:
-            for name, proc in graph.processes.items():
-                if proc.poll() is None:
-                    try:
-                        cpu[name] = _cpu_seconds(proc.pid)
-                    except OSError:
-                        pass
-            time.sleep(0.5)
-        wall = {name: time.monotonic() - t0 for name, (t0, _) in cpu0.items()}
-        rc = graph.processes["plant_node"].poll()
-    finally:
-        exits = graph.stop(order=[n for n in STOP_ORDER if n in graph.processes])
+    with HostLatency() as probe:
+        graph.start()
+        cpu0 = {name: (time.monotonic(), 0.0) for name in graph.processes}
+        cpu: dict[str, float] = {}
+        try:
+            deadline = time.monotonic() + duration_s + 120.0
+            while time.monotonic() < deadline and graph.processes["plant_node"].poll() is None:
+                for name, proc in graph.processes.items():
+                    if proc.poll() is None:
+                        try:
+                            cpu[name] = _cpu_seconds(proc.pid)
+                        except OSError:
+                            pass
+                time.sleep(0.5)
+            wall = {name: time.monotonic() - t0 for name, (t0, _) in cpu0.items()}
+            rc = graph.processes["plant_node"].poll()
+        finally:
+            exits = graph.stop(order=[n for n in STOP_ORDER if n in graph.processes])
     check_exits(exits, rc, duration_s + 120.0, work)
     run = load_run(mcap, label=executor)
     period = run.timing["period_s"][1:]
     rec = open_recording(mcap)
+    timing = [(m.position[0], r.publish_time_ns * 1e-9) for r, m in rec.decoded(topics.TIMING.name)][1:]
+    longest = [(period * 1e3, wall) for period, wall in sorted(timing, reverse=True)[:3]]
     commands = rec.decoded(topics.ACTUATOR_COMMAND.name)
     sensor_to_command = np.array(
         [(m.publish_time_ns - (msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec)) * 1e-9
@@ -267,6 +315,9 @@ def realtime_run(
         "cpu": {name: cpu.get(name, 0.0) / wall[name] * 100.0 for name in graph.processes},
         "stable": not diverged(run),
         "gc": collector,
+        "host": probe.result,
+        # the three longest periods, (ms, wall time of the sample that ended each: s since the epoch)
+        "longest_periods": longest,
     }
 
 
@@ -280,7 +331,10 @@ LOCKSTEP_SCHEDULERS = {
 
 
 def lockstep_factor(duration_s: float, work: Path, scheduler: str = "cfs", tag: str = "") -> tuple[float, float]:
-    """(simulated s per wall s, wall s) of a recorded lockstep run of ``duration_s`` simulated seconds."""
+    """(simulated s per wall s, wall s) of a recorded lockstep run of ``duration_s`` simulated seconds.
+
+    Raises RuntimeError if the recording lost a sample, or if the run was to be on SCHED_FIFO and was not.
+    """
     params = config_dir() / "params" / "cases" / "0.9M_g_command_healthy.yaml"
     mcap = work / f"lockstep_{scheduler}{tag}.mcap"
     overrides = {"plant_node": {"duration_s": str(duration_s)}}
@@ -293,9 +347,16 @@ def lockstep_factor(duration_s: float, work: Path, scheduler: str = "cfs", tag: 
     finally:
         exits = graph.stop(order=[n for n in STOP_ORDER if n in graph.processes])
     check_exits(exits, rc, 600.0, work)
+    logs = [work / f"logs_lockstep_{scheduler}{tag}" / f"{name}.log" for name in LOCKSTEP_SCHEDULERS[scheduler]]
+    if any("not applied" in log.read_text(errors="replace") for log in logs if log.exists()):
+        raise RuntimeError(f"lockstep {scheduler}: realtime_priority not applied (needs root or CAP_SYS_NICE)")
     rec = open_recording(mcap)
+    samples = int(round(duration_s / T)) + 1
+    if rec.counts().get(topics.MEASUREMENT.name) != samples:  # the recorder is not on SCHED_FIFO: did it keep up?
+        raise RuntimeError(f"lockstep {scheduler}: the recording lost samples of {samples}")
     ticks = rec.on(topics.TICK.name)
-    wall = (ticks[-1].log_time_ns - ticks[0].log_time_ns) * 1e-9  # first to last sample, start-up excluded
+    # First to last sample, start-up excluded, by the plant's publish times (not the recorder's receive times).
+    wall = (ticks[-1].publish_time_ns - ticks[0].publish_time_ns) * 1e-9
     return duration_s / wall, wall
 
 
@@ -324,7 +385,11 @@ def main() -> None:
     # guest a hop after 20 ms idle costs several times a back-to-back one, even with idle CPUs polling).
     paced = {e: pingpong(e, args.paced_pings, period_s=T) for e in args.executors}
     # And as the real-time loop runs (SCHED_FIFO, idle CPUs polling): the floor of the fifo runs.
-    paced_loop = {e: pingpong(e, args.paced_pings, period_s=T, as_the_loop=True) for e in args.executors}
+    try:
+        paced_loop = {e: pingpong(e, args.paced_pings, period_s=T, as_the_loop=True) for e in args.executors}
+    except RuntimeError as exc:
+        print(f"{exc}; the fifo runs are measured against the plain paced floor")
+        paced_loop = paced
     print(
         f"\nfloor: bare two-process JointState ping-pong, back to back ({args.pings} round trips) and one per "
         f"{T * 1e3:.0f} ms ({args.paced_pings}), the latter also as the loop runs (SCHED_FIFO {REALTIME_PRIORITY}, "
@@ -364,6 +429,17 @@ def main() -> None:
                 f"  {r['label']:16} whole graph {total:.0f}%: "
                 + ", ".join(f"{n} {c:.0f}%" for n, c in r["cpu"].items())
             )
+        print(
+            f"\nthe host beside each run: a probe on SCHED_FIFO {PROBE_PRIORITY} (above the loop) sleeping 1 ms"
+            " again and again, how late it woke;\nthe loop's longest periods (wall time, s since the epoch):"
+        )
+        for r in results:
+            host = r["host"]
+            worst = ", ".join(f"{d * 1e3:.1f} ms at {t:.1f}" for d, t in host.get("worst", [])[:3])
+            loop = ", ".join(f"{p:.1f} ms at {t:.1f}" for p, t in r["longest_periods"])
+            print(f"  {r['label']:16} probe: {host.get('wakeups', 0)} wake-ups, {host.get('over_5ms', 0)} late by "
+                  f"> 5 ms, latest {worst or '-'}{' (' + host['refused'] + ')' if host.get('refused') else ''}; "
+                  f"loop: {loop}")  # fmt: skip
         print("\ngarbage collections per node (generation 2, which walk every unfrozen object; longest pause):")
         for r in results:
             print(f"  {r['label']:16} " + "; ".join(f"{n} {g}" for n, g in sorted(r["gc"].items())))
@@ -379,13 +455,22 @@ def main() -> None:
             return
         # Interleaved (cfs fifo cfs fifo ...): the host's noise falls on both alike; medians.
         factors: dict[str, list[float]] = {name: [] for name in LOCKSTEP_SCHEDULERS}
+        failed: dict[str, str] = {}
         for i in range(args.lockstep_runs):
             for name in LOCKSTEP_SCHEDULERS:
-                factors[name].append(lockstep_factor(args.lockstep_duration, work, name, tag=f"_{i}")[0])
+                if name in failed:
+                    continue
+                try:
+                    factors[name].append(lockstep_factor(args.lockstep_duration, work, name, tag=f"_{i}")[0])
+                except RuntimeError as exc:
+                    failed[name] = str(exc)  # said below; that scheduler's figure is not printed
         base = floor[args.executors[0]]["p50_ms"]
         print(f"\nlockstep, {args.lockstep_duration:.0f} s simulated with the recorder, {args.lockstep_runs} runs each "
               f"(fifo: the plant and the controller on SCHED_FIFO {REALTIME_PRIORITY}):")  # fmt: skip
         for name, values in factors.items():
+            if name in failed:
+                print(f"  {name:5} not measured: {failed[name]}")
+                continue
             factor = float(np.median(values))
             per_sample_ms = T / factor * 1e3
             print(f"  {name:5} real-time factor median {factor:5.1f} (runs {', '.join(f'{v:.1f}' for v in values)}); "

@@ -32,7 +32,7 @@ from afti_fcs.core.errors import ConfigError
 from afti_fcs.nodes.specs import Mode
 from afti_fcs.recording.reader import message_class
 from afti_fcs.wire import topics
-from afti_fcs.wire.collector import CollectorPauses
+from afti_fcs.wire.collector import process_pauses
 from afti_fcs.wire.messages import diagnostic_array, stamp_ns
 from afti_fcs.wire.parameters import NodeParameters, declare
 from afti_fcs.wire.records import EventKind, RunEvent
@@ -78,8 +78,8 @@ class AftiNode(Node):
             DiagnosticArray, topics.DIAGNOSTICS.relative, topics.DIAGNOSTICS.qos
         )
         self.create_wall_timer(1.0, self._publish_diagnostics)
-        # Garbage-collector pauses in this process (start-up objects are frozen before the run: collector.py).
-        self.collector = CollectorPauses()
+        # Garbage-collector pauses of the run (start-up objects are frozen before it: collector.py).
+        self.collector = process_pauses()
         self.sender_checks: list[tuple[SenderCheck, Callable[[Any], None]]] = []
         self._held_timer: Any = None
         # t = 0 of the run: sim time 0 in lockstep; in real time the plant's /afti/run_start.
@@ -266,7 +266,6 @@ class AftiNode(Node):
 
     def destroy_node(self) -> None:
         """Wait (briefly) until reliable subscribers acknowledged what was sent, then destroy."""
-        self.collector.close()
         if self.context.ok():
             self._wait_acked()
         super().destroy_node()

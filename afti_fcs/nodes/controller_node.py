@@ -57,7 +57,7 @@ from afti_fcs.core.units import (
 from afti_fcs.nodes import specs
 from afti_fcs.nodes.base import AftiNode, Mode
 from afti_fcs.wire import topics
-from afti_fcs.wire.lockstep import SampleJoin, sample_index
+from afti_fcs.wire.lockstep import SampleJoin, SpanGaps, sample_index
 from afti_fcs.wire.messages import (
     MEASUREMENT_BOUNDS_SI,
     MEASUREMENT_NAMES,
@@ -165,6 +165,7 @@ class ControllerNode(AftiNode):
                 streams.append("failure_status")
                 self.inputs[topics.FAILURE_STATUS.name] = self.subscribe(topics.FAILURE_STATUS, self._on_failure_status)
         self.join = SampleJoin(streams)
+        self.status_gaps = SpanGaps()
         # Real time: a stale, future or pre-run stamp is refused like a NaN (wire/stamps.py).
         self.fresh = {
             topic.name: FreshStamps(topic.name, self.period_ns) for topic in (topics.MEASUREMENT, topics.REFERENCE)
@@ -302,6 +303,8 @@ class ControllerNode(AftiNode):
             self._reject(exc, stamp_ns(msg.header.stamp))
             status = FailureStatus(self.failure.name)  # its own sample only: the span is not known
         k = sample_index(stamp_ns(msg.header.stamp), self.period_ns)
+        for j in self.status_gaps.before(k, status.samples):  # left by a rejected span: nothing changes
+            self._sample_released(self.join.add("failure_status", j, FailureStatus(self.failure.name)))
         for j in status.span(k):
             self._sample_released(self.join.add("failure_status", j, status))
 

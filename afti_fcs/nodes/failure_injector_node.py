@@ -37,9 +37,9 @@ from afti_fcs.core.simulation import FAILURE_TIME_EPS
 from afti_fcs.nodes import specs
 from afti_fcs.nodes.base import AftiNode, Mode
 from afti_fcs.wire import topics
-from afti_fcs.wire.lockstep import LeadWindow, read_tick, sample_index
+from afti_fcs.wire.lockstep import LeadWindow, read_tick, runs, sample_index
 from afti_fcs.wire.messages import stamp_ns
-from afti_fcs.wire.records import EventKind, FailureEvent, FailureStatus
+from afti_fcs.wire.records import MAX_SPAN_SAMPLES, EventKind, FailureEvent, FailureStatus
 from afti_fcs.wire.startup import console_script
 
 
@@ -108,19 +108,8 @@ class FailureInjectorNode(AftiNode):
         k = sample_index(stamp_ns(msg.header.stamp), self.period_ns)
         if self._scheduled_by(k):
             self._fail(self.failure_time_s, "scheduled")  # announced when the loop reaches it, as without the lead
-        for first, status in self._runs(self.window.on_tick(k, *read_tick(msg))):
-            self.status_pub.publish(status.to_msg(first * self.period_ns))
-
-    def _runs(self, samples: range) -> list[tuple[int, FailureStatus]]:
-        """(first sample, its status spanning the run) for each run of ``samples`` with the same status."""
-        runs: list[list] = []  # [first sample, the status of each, how many]
-        for j in samples:
-            status = self._status(j)
-            if runs and runs[-1][1] == status:
-                runs[-1][2] += 1
-            else:
-                runs.append([j, status, 1])
-        return [(first, replace(status, samples=n)) for first, status, n in runs]
+        for first, n, status in runs(self.window.on_tick(k, *read_tick(msg)), self._status, MAX_SPAN_SAMPLES):
+            self.status_pub.publish(replace(status, samples=n).to_msg(first * self.period_ns))
 
     def on_run_start(self) -> None:
         """Real time: arm the one-shot timer of the scheduled failure."""

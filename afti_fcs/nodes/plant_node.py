@@ -92,7 +92,15 @@ from afti_fcs.nodes.base import AftiNode, Mode
 from afti_fcs.wire import topics
 from afti_fcs.wire.command_schedule import ON_TIME_TOLERANCE_S, CommandSchedule, Overrun
 from afti_fcs.wire.command_timeout import CommandTimeout
-from afti_fcs.wire.lockstep import HELD, TICK_NAMES, Held, LockstepScheduler, sample_index, tick_position
+from afti_fcs.wire.lockstep import (
+    HELD,
+    TICK_NAMES,
+    Held,
+    LockstepScheduler,
+    SpanGaps,
+    sample_index,
+    tick_position,
+)
 from afti_fcs.wire.messages import (
     MEASUREMENT_NAMES,
     JointStateEncoder,
@@ -265,6 +273,7 @@ class PlantNode(AftiNode):
         self.subscribe(topics.FAILURE, self._on_failure_event)
         streams = ["command"]
         self.status_sub = None
+        self.status_gaps = SpanGaps()
         if self.mode is Mode.LOCKSTEP and self.use_injector:
             streams.append("failure_status")
             self.status_sub = self.subscribe(topics.FAILURE_STATUS, self._on_failure_status)
@@ -392,7 +401,10 @@ class PlantNode(AftiNode):
             self.get_logger().warning(f"rejected: {exc}", throttle_duration_sec=1.0)
             status = HELD
         k = sample_index(stamp_ns(msg.header.stamp), self.period_ns)
-        for j in range(k, k + 1) if status is HELD else status.span(k):  # a rejected one: its own sample
+        span = range(k, k + 1) if status is HELD else status.span(k)  # a rejected one: its own sample
+        for j in self.status_gaps.before(k, len(span)):  # after a rejected span: held, not waited for
+            self.lockstep.feed("failure_status", j, HELD)
+        for j in span:
             self.lockstep.feed("failure_status", j, status)
 
     def _on_failure_event(self, msg: DiagnosticArray) -> None:

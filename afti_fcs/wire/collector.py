@@ -25,16 +25,24 @@ import time
 
 
 def freeze_start_up() -> int:
-    """Collect what start-up left as garbage, then freeze the rest; return how many objects are frozen."""
+    """Collect what start-up left as garbage, then freeze the rest; return how many objects are frozen.
+
+    From then on :func:`process_pauses` counts the collections: the run's, not start-up's.
+    """
+    pauses = process_pauses()
+    pauses.armed = False  # this collection is start-up's
     gc.collect()
     gc.freeze()
+    pauses.armed = True
     return gc.get_freeze_count()
 
 
 class CollectorPauses:
-    """Count the garbage collector's runs in this process once start-up is frozen, and the longest pause (s)."""
+    """Count the garbage collector's runs in this process once armed, and the longest pause (s)."""
 
     def __init__(self) -> None:
+        self.armed = False
+        """Whether collections count (:func:`freeze_start_up` arms the process's)."""
         self.collections = 0
         self.full_collections = 0
         """Generation 2 runs: the ones that walk every unfrozen object."""
@@ -50,8 +58,8 @@ class CollectorPauses:
             return  # installed during a collection
         pause = time.perf_counter() - self._started
         self._started = None
-        if not gc.get_freeze_count():
-            return  # still starting up (or freeze_start_up's own collection): not the run's
+        if not self.armed:
+            return
         self.collections += 1
         self.full_collections += int(info.get("generation") == 2)
         self.max_pause_s = max(self.max_pause_s, pause)
@@ -60,3 +68,14 @@ class CollectorPauses:
         """Stop measuring."""
         if self._on_collection in gc.callbacks:
             gc.callbacks.remove(self._on_collection)
+
+
+_PROCESS_PAUSES: CollectorPauses | None = None
+
+
+def process_pauses() -> CollectorPauses:
+    """The measurement of the process (one: the collector is the process's, not a node's)."""
+    global _PROCESS_PAUSES
+    if _PROCESS_PAUSES is None:
+        _PROCESS_PAUSES = CollectorPauses()
+    return _PROCESS_PAUSES

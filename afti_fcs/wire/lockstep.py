@@ -140,8 +140,9 @@ class LeadWindow:
     tick it first sees: samples before it have been waited for already), never
     past the run's last sample when the tick says which it is
     (:func:`read_tick`), and always the tick's own sample. The lead bounds
-    how far a reader may fall behind the writer's history (1000 samples) on
-    account of it.
+    how far a reader may fall behind the writer's history (1000 messages: as
+    many samples for the reference, more for the failure status, sent in
+    spans) on account of it.
 
     Parameters
     ----------
@@ -176,6 +177,42 @@ class LeadWindow:
             return range(0)
         self.last = end
         return range(first, end + 1)
+
+
+def runs(samples: range, value_of: Callable[[int], Any], longest: int) -> list[tuple[int, int, Any]]:
+    """(first sample, how many, the value) of each run of ``samples`` with equal values, at most ``longest`` long.
+
+    How a publisher sends a stream in spans (the failure status): one message per run instead of per sample.
+    """
+    found: list[list] = []  # [first sample, how many, value]
+    for j in samples:
+        value = value_of(j)
+        if found and found[-1][2] == value and found[-1][1] < longest:
+            found[-1][1] += 1
+        else:
+            found.append([j, 1, value])
+    return [(first, n, value) for first, n, value in found]
+
+
+class SpanGaps:
+    """The samples a stream sent in spans left without a message, found when the next span comes.
+
+    The spans of one publisher come in order and without gaps (reliable), so a
+    span that starts after the sample expected next means one was lost or
+    rejected: the reader fills the gap with its fallback instead of waiting for
+    a message that will not come. A rejected message counts for its own
+    sample only (its span is not known).
+    """
+
+    def __init__(self) -> None:
+        self.next_index = 0
+        """The first sample no span has covered yet."""
+
+    def before(self, k: int, samples: int = 1) -> range:
+        """The samples left without a message before a span of ``samples`` from ``k``; from now, expect k + samples."""
+        gap = range(self.next_index, k)
+        self.next_index = max(self.next_index, k + samples)
+        return gap
 
 
 class Held(Enum):

@@ -1,7 +1,7 @@
 """Typed records of the graph's key/value messages, one definition each.
 
 Every ``diagnostic_msgs/DiagnosticArray`` the graph sends as key/values (the
-failure event, the injector's per-sample status, each gain set, run events,
+failure event, the injector's lockstep status (in spans of samples), each gain set, run events,
 the controller's readiness) and the recorder's ``afti_fcs`` metadata record is
 a frozen dataclass here with ``to_msg`` and ``from_msg`` (``to_metadata`` /
 ``from_metadata`` for the MCAP record). Senders (the nodes and the batch export)
@@ -227,6 +227,11 @@ class FailureEvent:
         return cls(failure_type, v.number("time_s"), v.text("source"), effectiveness)
 
 
+MAX_SPAN_SAMPLES = 1000
+"""Longest span of a failure status: the injector splits longer runs, a reader refuses a longer one (the
+parameters allow at most 501: lockstep_lead_samples up to 500 ahead of the tick's own sample)."""
+
+
 @dataclass(frozen=True)
 class FailureStatus:
     """The failure injector's lockstep status of a span of samples (/afti/failure/status).
@@ -234,14 +239,16 @@ class FailureStatus:
     Stamped t_k, it holds for samples k ... k + ``samples`` - 1: the injector
     sends one message for each run of samples whose status is the same (one
     per tick while healthy, two at the failure) instead of one per sample, so
-    the loop's two ends and the recorder take a tenth of the messages.
+    the loop's two ends and the recorder take one message per
+    ``lockstep_tick_samples`` (10) samples.
 
     Attributes
     ----------
     failure_type : str
         The failure the injector is armed with.
     failure : FailureEvent or None
-        The failure, once it has happened before t_j+1 of the samples j covered; None while healthy.
+        The failure, once it has happened before t_k+1 (and so for every sample of the span); None
+        while healthy.
     samples : int
         Samples covered, from the stamp's (1 .. :data:`MAX_SPAN_SAMPLES`; 1 when a sender, or a
         recording made before spans, does not say).
@@ -253,8 +260,6 @@ class FailureStatus:
 
     STATUS_NAME = FailureEvent.STATUS_NAME
     TOPIC = topics.FAILURE_STATUS
-    MAX_SPAN_SAMPLES = 1000
-    """Longest span accepted: the writers' history (no sender can send further ahead than a reader keeps)."""
 
     @property
     def failed(self) -> bool:
@@ -277,8 +282,8 @@ class FailureStatus:
         v = _Values(_first_status(msg, topic), topic)
         failure_type = _check_failure_type(v.text("failure_type"), topic)
         samples = v.integer("samples", default="1")
-        if not 1 <= samples <= cls.MAX_SPAN_SAMPLES:
-            raise MessageError(f"{topic}: key 'samples' must be 1 .. {cls.MAX_SPAN_SAMPLES}, found {samples}")
+        if not 1 <= samples <= MAX_SPAN_SAMPLES:
+            raise MessageError(f"{topic}: key 'samples' must be 1 .. {MAX_SPAN_SAMPLES}, found {samples}")
         if v.text("failed") != "true":
             return cls(failure_type, samples=samples)
         return cls(failure_type, FailureEvent.from_values(v, topic), samples)

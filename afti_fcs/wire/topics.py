@@ -294,8 +294,8 @@ READY = Topic(
 )  # fmt: skip
 DIAGNOSTICS = Topic(
     "/diagnostics", DIAGNOSTIC_ARRAY, DIAGNOSTICS_QOS, "all",
-    "1 Hz node status (diagnostic_msgs convention): rates, rejections, timeouts, timing; in the graph's "
-    "namespace like every topic, so two aircraft's statuses stay apart",
+    "1 Hz node status (diagnostic_msgs convention): rates, rejections, timeouts, timing, garbage-collector "
+    "pauses; in the graph's namespace like every topic, so two aircraft's statuses stay apart",
     frame_id="afti_node_status",
 )  # fmt: skip
 

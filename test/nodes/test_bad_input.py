@@ -31,7 +31,7 @@ from afti_fcs.graph.dds_shm import clean_orphaned_segments
 from afti_fcs.wire import topics
 from afti_fcs.wire.given_parameters import block_key
 from afti_fcs.wire.messages import MEASUREMENT_NAMES, joint_state, stamp_ns
-from afti_fcs.wire.records import FailureEvent, Ready
+from afti_fcs.wire.records import FailureEvent, FailureStatus, Ready
 
 pytestmark = pytest.mark.graph
 
@@ -261,6 +261,40 @@ def test_controller_rejects_nan_wrong_length_and_implausible_values(ros_env, tmp
         )
 
     wait_for(diagnosed, 10.0, "controller diagnostics counting 3 rejections and 4 samples")
+    assert proc.poll() is None, "the controller must keep running"
+    assert proc.stop() == 0
+
+
+def test_a_rejected_failure_status_span_costs_its_samples_nothing_more(ros_env, tmp_path, make_probe, processes):
+    """Lockstep: the injector's status comes in spans (one message per run of samples). A rejected one
+    leaves its span without a status; the next span fills the gap with "nothing changes", so every sample
+    is still answered (without that, the join waited for sample 6 for ever)."""
+    probe = make_probe(subscribe=(topics.EVENTS,))
+    meas_pub = make_probe("plant_node").publisher(topics.MEASUREMENT)
+    ref_pub = make_probe("command_node").publisher(topics.REFERENCE)
+    status_pub = make_probe("failure_injector_node").publisher(topics.FAILURE_STATUS)
+    command_sub = probe.subscribe(topics.ACTUATOR_COMMAND)
+    proc = start_node("controller_node", ros_env, tmp_path / "controller.log", params_file=CASE_FILE,
+                      params={"use_failure_injector": "true"})  # fmt: skip
+    processes.append(proc)
+    wait_for(lambda: matched(meas_pub, ref_pub, status_pub, command_sub), START_TIMEOUT_S, "controller_node to match",
+             process=proc)  # fmt: skip
+
+    healthy = FailureStatus("right_tail_floating", samples=5)
+    bad = healthy.to_msg(5 * T_NS)
+    bad.status[0].values = [kv for kv in bad.status[0].values if kv.key != "failure_type"]  # not understood
+    for msg in (healthy.to_msg(0), bad, healthy.to_msg(10 * T_NS)):  # samples 0-4, 5-9 (rejected), 10-14
+        status_pub.publish(msg)
+    n = 15
+    for k in range(n):
+        ref_pub.publish(joint_state(k * T_NS, OUTPUT_NAMES, np.zeros(len(OUTPUT_NAMES))))
+        meas_pub.publish(joint_state(k * T_NS, MEASUREMENT_NAMES, np.zeros(len(MEASUREMENT_NAMES))))
+
+    wait_for(lambda: probe.count(topics.ACTUATOR_COMMAND) >= n, 30.0, f"{n} commands")
+    assert [stamp_ns(m.header.stamp) for m in probe.got(topics.ACTUATOR_COMMAND)] == [k * T_NS for k in range(n)]
+    wait_for(lambda: any(e.kind == "input_rejected" for e in probe.events()), 10.0, "the rejection's event")
+    (reason,) = [e.detail("reason") for e in probe.events() if e.kind == "input_rejected"]
+    assert topics.FAILURE_STATUS.name in reason and "failure_type" in reason
     assert proc.poll() is None, "the controller must keep running"
     assert proc.stop() == 0
 

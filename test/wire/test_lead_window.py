@@ -6,7 +6,7 @@ import pytest
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Header
 
-from afti_fcs.wire.lockstep import TICK_NAMES, LeadWindow, read_tick, tick_position
+from afti_fcs.wire.lockstep import TICK_NAMES, LeadWindow, SpanGaps, read_tick, runs, tick_position
 
 
 def test_each_sample_is_sent_once_and_in_order_lead_ahead_of_the_tick():
@@ -73,3 +73,20 @@ def test_ticks_every_n_samples_still_cover_every_sample_once_whatever_the_lead()
     window = LeadWindow(50)
     assert list(window.on_tick(0, last_index=1000, tick_samples=10)) == list(range(51))
     assert list(window.on_tick(10, last_index=1000, tick_samples=10)) == list(range(51, 61))
+
+
+def test_runs_of_equal_values_are_one_span_each_and_no_longer_than_asked():
+    failed_from = 7  # the failure status: healthy before sample 7, failed from it
+    spans = runs(range(3, 13), lambda j: j >= failed_from, longest=100)
+    assert spans == [(3, 4, False), (7, 6, True)]
+    assert runs(range(0, 5), lambda j: 0, longest=2) == [(0, 2, 0), (2, 2, 0), (4, 1, 0)]
+    assert runs(range(0), lambda j: 0, longest=2) == []
+
+
+def test_span_gaps_are_the_samples_a_lost_or_rejected_span_left():
+    gaps = SpanGaps()
+    assert list(gaps.before(0, 5)) == []  # 0-4
+    assert list(gaps.before(5, 1)) == []  # a rejected message: its own sample, 5
+    assert list(gaps.before(10, 5)) == [6, 7, 8, 9]  # the rest of the rejected span
+    assert list(gaps.before(12, 1)) == []  # a re-delivery of what was covered: no gap, nothing moves back
+    assert gaps.next_index == 15

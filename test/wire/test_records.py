@@ -17,6 +17,7 @@ from afti_fcs.core.errors import MessageError
 from afti_fcs.core.failures import FAILURE_MODES, PARTIAL_EFFECTIVENESS
 from afti_fcs.core.runs import design_case
 from afti_fcs.wire.records import (
+    MAX_SPAN_SAMPLES,
     DetectionRecord,
     EventKind,
     FailureEvent,
@@ -81,7 +82,7 @@ def test_a_failure_status_spans_a_run_of_samples_and_an_older_one_its_own():
     older = span.to_msg(0)
     older.status[0].values = [kv for kv in older.status[0].values if kv.key != "samples"]
     assert FailureStatus.from_msg(_through_cdr(older)).span(3) == range(3, 4)
-    for bad in (0, FailureStatus.MAX_SPAN_SAMPLES + 1):
+    for bad in (0, MAX_SPAN_SAMPLES + 1):
         with pytest.raises(MessageError, match="key 'samples' must be 1 .. 1000, found"):
             FailureStatus.from_msg(FailureStatus("right_tail_floating", samples=bad).to_msg(0))
 
