@@ -53,6 +53,7 @@ from afti_fcs.recording.reader import open_recording
 from afti_fcs.recording.runs import load_run
 from afti_fcs.wire import topics
 from afti_fcs.wire.given_parameters import parameters_for
+from afti_fcs.wire.messages import stamp_ns
 from afti_fcs.wire.scheduling import WakeupLatencyHold, set_realtime_priority
 from afti_fcs.wire.topics import CONTROL_NODES
 
@@ -271,8 +272,12 @@ def realtime_run(
     run = load_run(mcap, label=executor)
     period = run.timing["period_s"][1:]
     rec = open_recording(mcap)
-    timing = [(m.position[0], r.publish_time_ns * 1e-9) for r, m in rec.decoded(topics.TIMING.name)][1:]
-    longest = [(period * 1e3, wall) for period, wall in sorted(timing, reverse=True)[:3]]
+    # Run time (s) of the loop's three longest periods (each ends at its sample) and of the probe's latest wake-ups.
+    timing = [(m.position[0], stamp_ns(m.header.stamp) * 1e-9) for _r, m in rec.decoded(topics.TIMING.name)][1:]
+    start_s = stamp_ns(rec.decoded(topics.RUN_START.name)[0][1].stamp) * 1e-9  # the plant's t = 0, system clock
+    longest = [(period * 1e3, t - start_s) for period, t in sorted(timing, reverse=True)[:3]]
+    host = dict(probe.result)
+    host["worst"] = [(late, wall - start_s) for late, wall in host.get("worst", [])]
     commands = rec.decoded(topics.ACTUATOR_COMMAND.name)
     sensor_to_command = np.array(
         [(m.publish_time_ns - (msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec)) * 1e-9
@@ -315,8 +320,7 @@ def realtime_run(
         "cpu": {name: cpu.get(name, 0.0) / wall[name] * 100.0 for name in graph.processes},
         "stable": not diverged(run),
         "gc": collector,
-        "host": probe.result,
-        # the three longest periods, (ms, wall time of the sample that ended each: s since the epoch)
+        "host": host,
         "longest_periods": longest,
     }
 
@@ -431,12 +435,12 @@ def main() -> None:
             )
         print(
             f"\nthe host beside each run: a probe on SCHED_FIFO {PROBE_PRIORITY} (above the loop) sleeping 1 ms"
-            " again and again, how late it woke;\nthe loop's longest periods (wall time, s since the epoch):"
+            " again and again, how late it woke;\nthe loop's longest periods (at run time t, s):"
         )
         for r in results:
             host = r["host"]
-            worst = ", ".join(f"{d * 1e3:.1f} ms at {t:.1f}" for d, t in host.get("worst", [])[:3])
-            loop = ", ".join(f"{p:.1f} ms at {t:.1f}" for p, t in r["longest_periods"])
+            worst = ", ".join(f"{d * 1e3:.1f} ms at t = {t:.2f}" for d, t in host.get("worst", [])[:3])
+            loop = ", ".join(f"{p:.1f} ms at t = {t:.2f}" for p, t in r["longest_periods"])
             print(f"  {r['label']:16} probe: {host.get('wakeups', 0)} wake-ups, {host.get('over_5ms', 0)} late by "
                   f"> 5 ms, latest {worst or '-'}{' (' + host['refused'] + ')' if host.get('refused') else ''}; "
                   f"loop: {loop}")  # fmt: skip
