@@ -15,7 +15,10 @@ printed beside the paced floor and as a ratio to it. From the recording and /pro
 - latency: the measurement's departure (its publish time - its stamp, the frame
   boundary), sensor-to-command (command publish time - measurement stamp) and the
   plant's own plant -> controller -> plant round trip (median/p99, its /diagnostics);
-- CPU per node process (user + system time over the run's wall time) and of the whole graph.
+- CPU per node process (user + system time over the run's wall time) and of the whole graph;
+- garbage collections per node (full ones and the longest pause, its /diagnostics);
+- the host beside the run: a cyclictest-like probe on SCHED_FIFO above the loop
+  (:data:`PROBE`), its latest wake-ups beside the loop's longest periods, at run time.
 
 Then the same run once more with two busy-loop processes hogging both cores
 (started and ended here): did the loop stay stable? Last, the lockstep
