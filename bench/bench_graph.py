@@ -11,6 +11,9 @@ real-time demo's scenario with all nodes and the recorder; every latency is
 printed beside the paced floor and as a ratio to it. From the recording and /proc:
 
 - controller period jitter: p50/p99/max of the period between samples, overruns (> 1.5 T);
+- the plant's frame: p99/max of the period between measurement publishes, and the
+  commands published more than 5 ms after their sample (with d > 0 they still act at
+  their sample + d: the controller's period stretches, the frame does not);
 - callback count vs expected (run length / T): drift shows as a deficit;
 - latency: the measurement's departure (its publish time - its stamp, the frame
   boundary), sensor-to-command (command publish time - measurement stamp) and the
@@ -290,6 +293,7 @@ def realtime_run(
         [(m.publish_time_ns - (msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec)) * 1e-9
          for m, msg in rec.decoded(topics.MEASUREMENT.name)]
     )  # fmt: skip
+    frame = np.diff(sorted(m.publish_time_ns for m, _msg in rec.decoded(topics.MEASUREMENT.name))) * 1e-9
     plant_diag = [
         {kv.key: kv.value for kv in msg.status[0].values}
         for _, msg in rec.decoded(topics.DIAGNOSTICS.name)
@@ -314,6 +318,10 @@ def realtime_run(
         "period_p50_ms": float(np.percentile(period, 50) * 1e3),
         "period_p99_ms": float(np.percentile(period, 99) * 1e3),
         "period_max_ms": float(period.max() * 1e3),
+        # The plant's frame: from one measurement's publish to the next (the frame clock the commands act on).
+        "frame_p99_ms": float(np.percentile(frame, 99) * 1e3),
+        "frame_max_ms": float(frame.max() * 1e3),
+        "commands_after_5ms": int(np.sum(sensor_to_command > 0.005)),
         "overruns": int(np.sum(period > 1.5 * T)),
         "out_p50_ms": float(np.median(measurement_out) * 1e3),
         "s2c_p50_ms": float(np.median(sensor_to_command) * 1e3),
@@ -429,6 +437,12 @@ def main() -> None:
                   f"{_ratio(r['s2c_p50_ms'], f['p50_ms'])} {_ratio(r['s2c_p99_ms'], f['p99_ms'])} "
                   f"{_ratio(r['rtt_p50_ms'], f['p50_ms'])} {_ratio(r['rtt_p99_ms'], f['p99_ms'])} "
                   f"{r['stable']}")  # fmt: skip
+        print("\nthe plant's frame (measurement publish to publish; with d > 0 a command acts at its sample + d,")
+        print("so the controller's period may stretch while the frame holds), and the commands published")
+        print("more than 5 ms after their sample:")
+        for r in results:
+            print(f"  {r['label']:16} frame p99 {r['frame_p99_ms']:.2f} ms, max {r['frame_max_ms']:.2f} ms; "
+                  f"{r['commands_after_5ms']} commands > 5 ms of {r['samples']}")  # fmt: skip
         print("\nCPU per node (% of one core):")
         for r in results:
             total = sum(r["cpu"].values())
