@@ -46,6 +46,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Iterable
 from pathlib import Path
 
 import numpy as np
@@ -60,7 +61,7 @@ from afti_fcs.recording.runs import load_run
 from afti_fcs.wire import topics
 from afti_fcs.wire.given_parameters import parameters_for
 from afti_fcs.wire.messages import stamp_ns
-from afti_fcs.wire.scheduling import WakeupLatencyHold, set_realtime_priority
+from afti_fcs.wire.scheduling import WakeupLatencyHold, set_normal_scheduler, set_realtime_priority
 from afti_fcs.wire.topics import CONTROL_NODES
 
 T = 0.02
@@ -89,15 +90,6 @@ except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
     pass  # terminated by the benchmark
 """
 """The far end of the ping-pong: echoes every /bench/ping on /bench/pong."""
-
-
-def _normal_scheduler() -> None:
-    """Every thread of this process back on the normal scheduler (after a ping-pong on SCHED_FIFO)."""
-    for task in Path("/proc/self/task").iterdir():
-        try:
-            os.sched_setscheduler(int(task.name), os.SCHED_OTHER, os.sched_param(0))
-        except OSError:
-            continue  # the thread ended meanwhile
 
 
 def pingpong(executor: str, count: int, period_s: float = 0.0, *, as_the_loop: bool = False) -> dict[str, float]:
@@ -157,7 +149,7 @@ def pingpong(executor: str, count: int, period_s: float = 0.0, *, as_the_loop: b
         context.try_shutdown()
     finally:
         if priority:
-            _normal_scheduler()
+            set_normal_scheduler()
         if hold is not None:
             hold.release()
         echo.terminate()
@@ -225,6 +217,12 @@ def _cpu_seconds(pid: int) -> float:
     """User + system CPU time of a live process (s), from /proc/<pid>/stat."""
     fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def _priority_refused(log_dir: Path, nodes: Iterable[str]) -> bool:
+    """Whether a node of ``nodes`` logged that its realtime_priority was not applied (no root)."""
+    logs = [log_dir / f"{name}.log" for name in nodes]
+    return any("not applied" in log.read_text(errors="replace") for log in logs if log.exists())
 
 
 def realtime_run(
@@ -307,9 +305,7 @@ def realtime_run(
         if "gc_max_pause_ms" in values:
             node = msg.status[0].name.rpartition("/")[2]
             collector[node] = f"{values['gc_full_collections']} full, max {float(values['gc_max_pause_ms']):.1f} ms"
-    logs = [(work / f"logs_{executor}{tag}" / f"{name}.log") for name in ("plant_node", "controller_node")]
-    refused = any("not applied" in log.read_text(errors="replace") for log in logs if log.exists())
-    fifo = priority != 0 and not refused
+    fifo = priority != 0 and not _priority_refused(work / f"logs_{executor}{tag}", ("plant_node", "controller_node"))
     return {
         "executor": executor,
         "label": f"{executor} {'fifo' if fifo else 'cfs'}",
@@ -362,8 +358,7 @@ def lockstep_factor(duration_s: float, work: Path, scheduler: str = "cfs", tag: 
     finally:
         exits = graph.stop(order=[n for n in STOP_ORDER if n in graph.processes])
     check_exits(exits, rc, 600.0, work)
-    logs = [work / f"logs_lockstep_{scheduler}{tag}" / f"{name}.log" for name in LOCKSTEP_SCHEDULERS[scheduler]]
-    if any("not applied" in log.read_text(errors="replace") for log in logs if log.exists()):
+    if _priority_refused(work / f"logs_lockstep_{scheduler}{tag}", LOCKSTEP_SCHEDULERS[scheduler]):
         raise RuntimeError(f"lockstep {scheduler}: realtime_priority not applied (needs root or CAP_SYS_NICE)")
     rec = open_recording(mcap)
     samples = int(round(duration_s / T)) + 1

@@ -269,8 +269,12 @@ class FailureStatus:
     def to_msg(self, stamp: int) -> DiagnosticArray:
         """The status message of the span from sample ``stamp`` (ns)."""
         if self.failure is None:
-            values: dict[str, object] = {"failed": False, "failure_type": self.failure_type, "time_s": "none"}
-            values["samples"] = self.samples
+            values: dict[str, object] = {
+                "failed": False,
+                "failure_type": self.failure_type,
+                "time_s": "none",
+                "samples": self.samples,
+            }
             return _array_msg(self.TOPIC, stamp, self.STATUS_NAME, "healthy", values)
         values = {"failed": True, **self.failure.values(), "samples": self.samples}
         message = self.failure.failure.description

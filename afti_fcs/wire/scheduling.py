@@ -25,6 +25,23 @@ MAX_PRIORITY = 98
 """Highest priority accepted (99 is left to the kernel's own watchdogs)."""
 
 
+def _threads() -> list[int]:
+    """The ids of this process's threads (0, this thread, where /proc is not there)."""
+    try:
+        return [int(t.name) for t in Path("/proc/self/task").iterdir()]
+    except OSError:
+        return [0]
+
+
+def set_normal_scheduler() -> None:
+    """Every thread of this process back on the normal scheduler (SCHED_OTHER), as after a SCHED_FIFO spell."""
+    for tid in _threads():
+        try:
+            os.sched_setscheduler(tid, os.SCHED_OTHER, os.sched_param(0))
+        except OSError:
+            continue  # the thread ended meanwhile
+
+
 def set_realtime_priority(priority: int) -> str | None:
     """Put every thread of this process on SCHED_FIFO at ``priority`` (1-98); 0 leaves the scheduler alone.
 
@@ -36,11 +53,7 @@ def set_realtime_priority(priority: int) -> str | None:
     if not hasattr(os, "sched_setscheduler"):
         return "SCHED_FIFO is not available on this platform"
     param = os.sched_param(min(int(priority), MAX_PRIORITY))
-    try:
-        threads = [int(t.name) for t in Path("/proc/self/task").iterdir()]
-    except OSError:
-        threads = [0]
-    for tid in threads:
+    for tid in _threads():
         try:
             os.sched_setscheduler(tid, os.SCHED_FIFO, param)
         except ProcessLookupError:
