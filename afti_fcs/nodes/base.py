@@ -141,26 +141,29 @@ class AftiNode(Node):
         return (stamp - (self.run_start_ns or 0)) * 1e-9
 
     # -- control inputs ---------------------------------------------------
-    def subscribe(self, topic: topics.Topic, callback: Callable[[Any], None], qos: Any = None) -> Any:
+    def subscribe(
+        self, topic: topics.Topic, callback: Callable[[Any], None], qos: Any = None, *, raw: bool = False
+    ) -> Any:
         """Subscribe to a control input of the loop that only its producers may send.
 
         The producers are :func:`afti_fcs.wire.topics.producers` of ``topic``;
         ``qos`` defaults to the topic's. A message from any other publisher is
         refused before ``callback`` sees it, and its first one is reported
         (:meth:`report_intruder`). Where the sender cannot be identified (no
-        ctypes binding to rcl), a plain subscription, with a warning.
+        ctypes binding to rcl), a plain subscription, with a warning. ``raw``:
+        ``callback`` gets the serialized bytes (a :class:`~afti_fcs.wire.messages.VectorReader` reads them).
         """
         msg_type = message_class(topic.type_name)
         qos = topic.qos if qos is None else qos
         producers = topics.producers(topic)
         if not sender_identity_available():
             self.get_logger().warning(f"cannot identify the senders of {topic.name}: every publisher is accepted")
-            return self.create_subscription(msg_type, topic.relative, callback, qos)
+            return self.create_subscription(msg_type, topic.relative, callback, qos, raw=raw)
 
         def on_message(msg: Any, gid: bytes) -> None:
             self._deliver(check, check.admit(msg, gid, time.monotonic()), callback)
 
-        sub = SenderIdentifiedSubscription(self, msg_type, topic.relative, on_message, qos)
+        sub = SenderIdentifiedSubscription(self, msg_type, topic.relative, on_message, qos, raw=raw)
         namespace = self.get_namespace()
         check = SenderCheck(sub.topic_name, producers, namespace, lambda: self._publishers_of(sub.topic_name))
         self.sender_checks.append((check, callback))

@@ -63,7 +63,7 @@ from afti_fcs.wire.messages import (
     MEASUREMENT_NAMES,
     TIMING_NAMES,
     JointStateEncoder,
-    read_vector,
+    VectorReader,
     stamp_ns,
 )
 from afti_fcs.wire.parameters import named
@@ -129,6 +129,14 @@ class ControllerNode(AftiNode):
         self.command_cdr = JointStateEncoder(SURFACE_NAMES, topics.ACTUATOR_COMMAND.frame_id)
         self.output_cdr = JointStateEncoder(OUTPUT_NAMES, topics.ERROR.frame_id)  # the error's and the integrator's
         self.timing_cdr = JointStateEncoder(TIMING_NAMES, topics.TIMING.frame_id)
+        # The two inputs of every sample are read from their bytes (taken raw; see VectorReader).
+        self.measurement_reader = VectorReader(
+            MEASUREMENT_NAMES, topic=topics.MEASUREMENT.name, frame_id=topics.MEASUREMENT.frame_id,
+            bounds=MEASUREMENT_BOUNDS_SI,
+        )  # fmt: skip
+        self.reference_reader = VectorReader(
+            OUTPUT_NAMES, topic=topics.REFERENCE.name, frame_id=topics.REFERENCE.frame_id, bounds=REFERENCE_BOUNDS_SI
+        )
 
         self.last_measurement: tuple[int, np.ndarray] | None = None
         self._early_failure: FailureEvent | None = None  # real time: heard before the run start
@@ -145,8 +153,8 @@ class ControllerNode(AftiNode):
 
         # Real time: the present only (a restarted controller must not answer the plant's history).
         sample_qos = topics.LIVE_SAMPLE_QOS if self.mode is Mode.REALTIME else topics.MEASUREMENT.qos
-        measurement = self.subscribe(topics.MEASUREMENT, self._on_measurement, sample_qos)
-        reference = self.subscribe(topics.REFERENCE, self._on_reference, sample_qos)
+        measurement = self.subscribe(topics.MEASUREMENT, self._on_measurement, sample_qos, raw=True)
+        reference = self.subscribe(topics.REFERENCE, self._on_reference, sample_qos, raw=True)
         self.inputs = {topics.MEASUREMENT.name: measurement, topics.REFERENCE.name: reference}
         if self.run_start_sub is not None:
             self.inputs[topics.RUN_START.name] = self.run_start_sub
@@ -251,24 +259,28 @@ class ControllerNode(AftiNode):
         self.ready_timer.cancel()
         self.ready_pub.publish(Ready(self.get_name(), tuple(self.inputs)).to_msg(self.now_ns()))
 
-    def _reject(self, exc: MessageError, stamp: int) -> None:
+    def _reject(self, exc: MessageError, stamp: int | None) -> None:
+        """Count and report a rejected input; ``stamp`` None: bytes too short to say their sample."""
         self.rejected += 1
         self.get_logger().warning(f"rejected: {exc}; keeping the last valid value", throttle_duration_sec=1.0)
-        self.publish_event(EventKind.INPUT_REJECTED, stamp, level=DiagnosticStatus.WARN, reason=str(exc))
-        if self.mode is Mode.LOCKSTEP:
+        self.publish_event(
+            EventKind.INPUT_REJECTED, self.now_ns() if stamp is None else stamp, level=DiagnosticStatus.WARN,
+            reason=str(exc),
+        )  # fmt: skip
+        if self.mode is Mode.LOCKSTEP and stamp is not None:
             self._sample_released(self.join.reject(sample_index(stamp, self.period_ns)))
 
-    def _on_measurement(self, msg: JointState) -> None:
-        t_ns = stamp_ns(msg.header.stamp)
+    def _on_measurement(self, msg: bytes | JointState) -> None:
+        """A measurement, as CDR bytes (the wire) or a JointState."""
         try:
-            values = read_vector(msg, MEASUREMENT_NAMES, topic=topics.MEASUREMENT.name, bounds=MEASUREMENT_BOUNDS_SI)
+            t_ns, values = self.measurement_reader.read(msg)
             self._check_fresh(topics.MEASUREMENT.name, t_ns)
             y = outputs_from_si(values[:N_Y])
             x1dot = states_from_si(values[N_Y:])
         except MessageError as exc:
             # No control step on a rejected measurement (it would move the integrator on a stale one); in
             # lockstep its sample stays open, and is skipped once a later one is whole (SampleJoin.reject).
-            self._reject(exc, t_ns)
+            self._reject(exc, self.measurement_reader.stamp_ns(msg))
             return
         self.last_measurement = (t_ns, (y, x1dot))
         self._received_wall = time.perf_counter()
@@ -277,14 +289,15 @@ class ControllerNode(AftiNode):
         elif self.trigger == "measurement" and self.run_start_ns is not None:
             self._sample(t_ns, self.run_time_s(t_ns), self.last_reference, y, x1dot)
 
-    def _on_reference(self, msg: JointState) -> None:
-        t_ns = stamp_ns(msg.header.stamp)
+    def _on_reference(self, msg: bytes | JointState) -> None:
+        """A reference, as CDR bytes (the wire) or a JointState."""
         try:
-            v_si = read_vector(msg, OUTPUT_NAMES, topic=topics.REFERENCE.name, bounds=REFERENCE_BOUNDS_SI)
+            t_ns, v_si = self.reference_reader.read(msg)
             self._check_fresh(topics.REFERENCE.name, t_ns)
             self.last_reference = outputs_from_si(v_si)
         except MessageError as exc:
-            self._reject(exc, t_ns)  # real time: the last valid reference stays; lockstep: the slot stays open
+            # real time: the last valid reference stays; lockstep: the slot stays open
+            self._reject(exc, self.reference_reader.stamp_ns(msg))
             return
         if self.mode is Mode.LOCKSTEP:
             self._join("reference", t_ns, self.last_reference)

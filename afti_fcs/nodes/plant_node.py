@@ -104,8 +104,8 @@ from afti_fcs.wire.lockstep import (
 from afti_fcs.wire.messages import (
     MEASUREMENT_NAMES,
     JointStateEncoder,
+    VectorReader,
     header,
-    read_vector,
     stamp_ns,
     to_time,
 )
@@ -269,7 +269,12 @@ class PlantNode(AftiNode):
         if self.surface_sensors_pub is not None:
             self._acked_pubs.append(self.surface_sensors_pub)
         self.run_start_pub = self.create_publisher(Header, topics.RUN_START.relative, topics.RUN_START.qos)
-        self.command_sub = self.subscribe(topics.ACTUATOR_COMMAND, self._on_command)
+        # Read from its bytes (taken raw; see VectorReader): the command closes the loop's round trip.
+        self.command_reader = VectorReader(
+            SURFACE_NAMES, topic=topics.ACTUATOR_COMMAND.name, frame_id=topics.ACTUATOR_COMMAND.frame_id,
+            bounds=COMMAND_BOUNDS,
+        )  # fmt: skip
+        self.command_sub = self.subscribe(topics.ACTUATOR_COMMAND, self._on_command, raw=True)
         self.subscribe(topics.FAILURE, self._on_failure_event)
         streams = ["command"]
         self.status_sub = None
@@ -356,18 +361,22 @@ class PlantNode(AftiNode):
             self.lockstep.start()
 
     # -- inputs -----------------------------------------------------------------
-    def _on_command(self, msg: JointState) -> None:
+    def _on_command(self, msg: bytes | JointState) -> None:
+        """An actuator command, as CDR bytes (the wire) or a JointState."""
         if self.ended:
             return  # departed: the run is over, and the node's context is shutting down
-        t_ns = stamp_ns(msg.header.stamp)
         try:
-            command = read_vector(msg, SURFACE_NAMES, topic=topics.ACTUATOR_COMMAND.name, bounds=COMMAND_BOUNDS)
+            t_ns, command = self.command_reader.read(msg)
             if self.mode is Mode.REALTIME and self.started:
                 self.fresh_commands.check(t_ns, self.get_clock().now().nanoseconds, self.run_start_ns)
         except MessageError as exc:
             self.rejected += 1
             self.get_logger().warning(f"rejected: {exc}; holding the last valid command", throttle_duration_sec=1.0)
-            self.publish_event(EventKind.INPUT_REJECTED, t_ns, level=DiagnosticStatus.WARN, reason=str(exc))
+            stamp = self.command_reader.stamp_ns(msg)
+            self.publish_event(
+                EventKind.INPUT_REJECTED, self.now_ns() if stamp is None else stamp, level=DiagnosticStatus.WARN,
+                reason=str(exc),
+            )  # fmt: skip
             # A rejected command does not fill its lockstep slot: a valid one may still come; if none
             # does, the watchdog holds after lockstep_wait_s.
             return

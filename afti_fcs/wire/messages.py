@@ -13,6 +13,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Header
 
@@ -30,6 +31,7 @@ TIMING_NAMES: tuple[str, ...] = ("period_s", "compute_s", "latency_s", "overrun"
 """Entries of /afti/controller/timing."""
 
 _NS = 1_000_000_000
+_STAMP_END = 12  # CDR bytes: 4 of encapsulation, then the header stamp (sec int32, nanosec uint32)
 
 
 def to_time(stamp_ns: int) -> Time:
@@ -168,7 +170,13 @@ def read_vector(
         raise MessageError(f"{topic}: expected {len(names)} {field} values, found {len(values)}")
     if list(msg.name) != list(names):
         raise MessageError(f"{topic}: expected names {list(names)}, found {list(msg.name)}")
-    array = np.asarray(values, dtype=float)
+    return _checked(np.asarray(values, dtype=float), names, topic, field, allow_nan, bounds)
+
+
+def _checked(
+    array: np.ndarray, names: Sequence[str], topic: str, field: str, allow_nan: bool, bounds: np.ndarray | None
+) -> np.ndarray:
+    """``array`` if finite (unless ``allow_nan``) and within ``bounds``; else MessageError naming the entry."""
     if not allow_nan and not np.all(np.isfinite(array)):
         bad = [n for n, v in zip(names, array) if not np.isfinite(v)]
         raise MessageError(f"{topic}: non-finite {field} for {', '.join(bad)}")
@@ -180,6 +188,84 @@ def read_vector(
                 f"{topic}: implausible {field} for {names[i]}: {array[i]:.6g} (beyond +-{bounds[i]:.6g}, SI)"
             )
     return array
+
+
+class VectorReader:
+    """Reads a per-sample JointState vector (its stamp and positions) from its CDR bytes, as read_vector would.
+
+    The graph's own senders pack these messages with :class:`JointStateEncoder`,
+    so their bytes have its template's layout (names, frame_id, no velocity or
+    effort) and the reader takes the stamp and positions straight from them:
+    about 5 us instead of 27 us for a measurement here, where rclpy's
+    deserialization builds the message objects and 14 name strings. Bytes of
+    any other layout (another frame_id, velocities, other names) are
+    deserialized and checked by :func:`read_vector`; so what is accepted, and
+    every error, is the same either way.
+
+    Parameters
+    ----------
+    names : sequence of str
+        The expected entries, in order.
+    topic : str
+        The topic, for the errors.
+    frame_id : str
+        The frame its senders stamp (a message with another still reads, by the slow path).
+    bounds : numpy.ndarray, optional
+        The largest plausible magnitude of each entry (SI), as for :func:`read_vector`.
+    """
+
+    def __init__(
+        self, names: Sequence[str], *, topic: str, frame_id: str = "", bounds: np.ndarray | None = None
+    ) -> None:
+        self.names = tuple(names)
+        self.topic = topic
+        self.bounds = bounds
+        layout = JointStateEncoder(names, frame_id)
+        template = layout.encode(0, np.zeros(layout.n))
+        self._size = len(template)
+        self._positions_at = len(layout._ENCAPSULATION) + layout._position_at
+        self._positions_end = self._positions_at + 8 * layout.n
+        self._encapsulation = template[:4]
+        self._fixed = template[_STAMP_END : self._positions_at]  # frame_id, names, the counts
+        self._tail = template[self._positions_end :]  # the empty velocity and effort
+
+    def stamp_ns(self, message: bytes | JointState) -> int | None:
+        """The header stamp (ns) of ``message`` (CDR bytes or a JointState); None if the bytes are too short."""
+        if not isinstance(message, bytes | bytearray | memoryview):
+            return stamp_ns(message.header.stamp)
+        if len(message) < _STAMP_END or message[1] not in (0, 1):
+            return None
+        sec, nanosec = struct.unpack_from("<iI" if message[1] else ">iI", message, 4)
+        return sec * _NS + nanosec
+
+    def read(self, message: bytes | JointState) -> tuple[int, np.ndarray]:
+        """(stamp ns, positions) of ``message`` (CDR bytes as taken raw, or a JointState), checked.
+
+        Raises
+        ------
+        MessageError
+            As :func:`read_vector`; or bytes that are no JointState.
+        """
+        if isinstance(message, bytes) and self._fits(message):
+            sec, nanosec = struct.unpack_from("<iI", message, 4)
+            values = np.frombuffer(message, "<f8", len(self.names), self._positions_at).copy()
+            return sec * _NS + nanosec, _checked(values, self.names, self.topic, "position", False, self.bounds)
+        if not isinstance(message, JointState):
+            try:
+                message = deserialize_message(bytes(message), JointState)
+            except Exception as exc:  # rclpy raises a bare RuntimeError on bytes it cannot parse
+                raise MessageError(f"{self.topic}: not a sensor_msgs/JointState ({exc})") from None
+        values = read_vector(message, self.names, topic=self.topic, bounds=self.bounds)
+        return stamp_ns(message.header.stamp), values
+
+    def _fits(self, data: bytes) -> bool:
+        """The bytes have the template's layout (anything but the stamp and the positions equal)."""
+        return (
+            len(data) == self._size
+            and data[:4] == self._encapsulation
+            and data[_STAMP_END : self._positions_at] == self._fixed
+            and data[self._positions_end :] == self._tail
+        )
 
 
 def diagnostic_array(

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import ctypes
 import ctypes.util
-from collections.abc import Callable
+from collections.abc import Awaitable, Callable
 from functools import cache
 from typing import Any
 
@@ -117,6 +117,10 @@ def sender_identity_available() -> bool:
     return True
 
 
+async def _done() -> None:
+    """What :meth:`SenderIdentifiedSubscription.execute` returns for the executor to await: nothing left."""
+
+
 class SenderIdentifiedSubscription(Waitable):
     """A subscription whose callback gets ``(message, sender_gid)``.
 
@@ -132,6 +136,8 @@ class SenderIdentifiedSubscription(Waitable):
         Called for each message with the sender's 16-byte GID.
     qos : QoSProfile
         The subscription's QoS.
+    raw : bool
+        Hand the callback the serialized bytes as taken (the reader decodes them), not a message.
     """
 
     def __init__(
@@ -141,6 +147,8 @@ class SenderIdentifiedSubscription(Waitable):
         topic: str,
         callback: Callable[[Any, bytes], None],
         qos: QoSProfile,
+        *,
+        raw: bool = False,
     ) -> None:
         super().__init__(node.default_callback_group)
         from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
@@ -148,6 +156,7 @@ class SenderIdentifiedSubscription(Waitable):
         self._lib = _rcl()
         self.msg_type = msg_type
         self.callback = callback
+        self.raw = raw
         check_for_type_support(msg_type)  # as create_subscription does: loads the type's C support if not yet
         with node.handle:
             self.handle = _rclpy.Subscription(node.handle, msg_type, topic, qos.get_c_qos_profile())
@@ -188,10 +197,18 @@ class SenderIdentifiedSubscription(Waitable):
                 taken.append((data, bytes(self._info.publisher_gid.data)))
         return taken
 
-    async def execute(self, taken_data: list[tuple[bytes, bytes]]) -> None:
-        """Deserialize each taken message and call the callback with its sender's GID."""
+    def execute(self, taken_data: list[tuple[bytes, bytes]]) -> Awaitable[None]:
+        """Call the callback with each taken message (deserialized unless ``raw``) and its sender's GID.
+
+        Not a coroutine, though both executors await what it returns: the
+        EventsExecutor would otherwise run the work as a task on its next
+        spin, after spin_once has returned and been called again, which puts
+        a Python round of the spin loop between a message's arrival and its
+        callback. Here the callback runs as the message is taken.
+        """
         for data, gid in taken_data or ():
-            self.callback(deserialize_message(data, self.msg_type), gid)
+            self.callback(data if self.raw else deserialize_message(data, self.msg_type), gid)
+        return _done()
 
     # -- life -------------------------------------------------------------
     def get_publisher_count(self) -> int:

@@ -9,6 +9,7 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
+from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 
 from afti_fcs.wire import topics
@@ -52,6 +53,41 @@ def test_each_message_carries_its_publishers_gid(domain, executor_name):
         assert senders[0] != senders[1] and set(senders[:2]) == set(graph)
         assert sub.get_publisher_count() == 2
         executor.shutdown()  # before the subscription goes: the EventsExecutor holds its callback
+        sub.destroy()
+        node.destroy_node()
+    finally:
+        context.try_shutdown()
+
+
+@pytest.mark.parametrize("executor_name", EXECUTORS)
+def test_a_raw_subscription_hands_over_the_bytes_as_they_are_taken(domain, executor_name):
+    """raw=True: the callback gets the serialized message; execute calls back before the executor awaits it."""
+    context = rclpy.Context()
+    rclpy.init(context=context, domain_id=domain)
+    try:
+        executor = EXECUTOR_CLASSES[executor_name](context=context)
+        node = Node("raw_probe", context=context)
+        pub = node.create_publisher(JointState, "/afti/raw_test", topics.SAMPLE_QOS)
+        got: list[bytes] = []
+        sub = SenderIdentifiedSubscription(
+            node, JointState, "/afti/raw_test", lambda m, gid: got.append(m), topics.SAMPLE_QOS, raw=True
+        )
+        executor.add_node(node)
+        sent = [JointState(name=["k"], position=[float(k)]) for k in range(3)]
+        for msg in sent:
+            pub.publish(msg)
+        deadline = time.monotonic() + 10.0
+        while len(got) < 3 and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.05)
+        assert all(isinstance(data, bytes) for data in got)
+        assert [deserialize_message(data, JointState) for data in got] == sent
+
+        # The work is done in execute itself, not in what it returns (a task on the next spin).
+        pending = sub.execute([(b"raw bytes", bytes(GID_SIZE))])
+        assert got[-1] == b"raw bytes"
+        with pytest.raises(StopIteration):
+            pending.send(None)  # nothing left to do
+        executor.shutdown()
         sub.destroy()
         node.destroy_node()
     finally:
