@@ -280,7 +280,7 @@ class ControllerNode(AftiNode):
         except MessageError as exc:
             # No control step on a rejected measurement (it would move the integrator on a stale one); in
             # lockstep its sample stays open, and is skipped once a later one is whole (SampleJoin.reject).
-            self._reject(exc, self.measurement_reader.stamp_ns(msg))
+            self._reject(exc, self.measurement_reader.stamp_of(msg))
             return
         self.last_measurement = (t_ns, (y, x1dot))
         self._received_wall = time.perf_counter()
@@ -297,7 +297,7 @@ class ControllerNode(AftiNode):
             self.last_reference = outputs_from_si(v_si)
         except MessageError as exc:
             # real time: the last valid reference stays; lockstep: the slot stays open
-            self._reject(exc, self.reference_reader.stamp_ns(msg))
+            self._reject(exc, self.reference_reader.stamp_of(msg))
             return
         if self.mode is Mode.LOCKSTEP:
             self._join("reference", t_ns, self.last_reference)

@@ -372,7 +372,7 @@ class PlantNode(AftiNode):
         except MessageError as exc:
             self.rejected += 1
             self.get_logger().warning(f"rejected: {exc}; holding the last valid command", throttle_duration_sec=1.0)
-            stamp = self.command_reader.stamp_ns(msg)
+            stamp = self.command_reader.stamp_of(msg)
             self.publish_event(
                 EventKind.INPUT_REJECTED, self.now_ns() if stamp is None else stamp, level=DiagnosticStatus.WARN,
                 reason=str(exc),

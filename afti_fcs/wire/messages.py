@@ -229,12 +229,12 @@ class VectorReader:
         self._fixed = template[_STAMP_END : self._positions_at]  # frame_id, names, the counts
         self._tail = template[self._positions_end :]  # the empty velocity and effort
 
-    def stamp_ns(self, message: bytes | JointState) -> int | None:
+    def stamp_of(self, message: bytes | JointState) -> int | None:
         """The header stamp (ns) of ``message`` (CDR bytes or a JointState); None if the bytes are too short."""
         if not isinstance(message, bytes | bytearray | memoryview):
             return stamp_ns(message.header.stamp)
-        if len(message) < _STAMP_END or message[1] not in (0, 1):
-            return None
+        if len(message) < _STAMP_END or message[:2] not in (b"\x00\x00", b"\x00\x01"):
+            return None  # no plain CDR (big or little endian): where the stamp is, is not known
         sec, nanosec = struct.unpack_from("<iI" if message[1] else ">iI", message, 4)
         return sec * _NS + nanosec
 

@@ -368,7 +368,7 @@ def _rejections(probe) -> list[str]:
 
 def test_plant_rejects_bad_commands_without_filling_their_slot(ros_env, tmp_path, make_probe, processes):
     """Lockstep: a NaN command before the valid one for the same sample does not take its slot (the valid
-    one acts), and a 1e300 command is rejected as implausible: the plant holds after lockstep_wait_s and
+    one acts), bytes that are no JointState are refused, and a 1e300 command is rejected as implausible: the plant holds after lockstep_wait_s and
     flies on instead of stopping (it used to end in "integration failed ... step size")."""
     probe = _stand_in_controller(make_probe, (topics.EVENTS, topics.SURFACES))
     command_pub = probe.publisher(topics.ACTUATOR_COMMAND)
@@ -379,6 +379,8 @@ def test_plant_rejects_bad_commands_without_filling_their_slot(ros_env, tmp_path
         k = stamp_ns(msg.header.stamp) // T_NS
         if k == 3:
             command_pub.publish(joint_state(k * T_NS, SURFACE_NAMES, [math.nan] * 7))
+        if k == 5:
+            command_pub.publish(b"\x00\x01\x00\x00" + b"\xff" * 40)  # bytes that are no JointState
         if k == 6:
             command_pub.publish(joint_state(k * T_NS, SURFACE_NAMES, [1e300] * 7))
             return  # nothing valid for 6: the plant holds after lockstep_wait_s
@@ -390,8 +392,9 @@ def test_plant_rejects_bad_commands_without_filling_their_slot(ros_env, tmp_path
     assert rc == 0 and "Traceback" not in output, output
     wait_for(lambda: any(e.kind == "run_complete" for e in probe.events()), 10.0, "run_complete")
     reasons = _rejections(probe)
-    assert len(reasons) == 2
+    assert len(reasons) == 3
     assert any("non-finite" in r for r in reasons) and any("implausible" in r for r in reasons)
+    assert any("not a sensor_msgs/JointState" in r for r in reasons)  # refused, not a crash in the executor
     assert not any(e.kind == "command_timeout" for e in probe.events())
     # The valid command of sample 3 (the only non-zero one) acted over [3T, 4T]: the left tail moved.
     wait_for(lambda: probe.count(topics.SURFACES) >= 11, 10.0, "the surfaces of every sample")

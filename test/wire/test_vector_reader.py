@@ -80,7 +80,7 @@ def test_a_bad_message_is_refused_alike_from_bytes_and_as_a_message(names, posit
         with pytest.raises(MessageError, match=error) as info:
             reader.read(given)
         raised.append(str(info.value))
-        assert reader.stamp_ns(given) == STAMP  # the sample a rejection is reported against
+        assert reader.stamp_of(given) == STAMP  # the sample a rejection is reported against
     assert raised[0] == raised[1]
 
 
@@ -88,4 +88,4 @@ def test_bytes_that_are_no_joint_state_are_refused_with_a_reason():
     reader = VectorReader(SURFACE_NAMES, topic="/afti/actuator_command", bounds=COMMAND_BOUNDS)
     with pytest.raises(MessageError, match="/afti/actuator_command: not a sensor_msgs/JointState"):
         reader.read(b"\x00\x01\x00\x00" + b"\xff" * 40)
-    assert reader.stamp_ns(b"\x00\x01\x00") is None  # too short to say its sample
+    assert reader.stamp_of(b"\x00\x01\x00") is None  # too short to say its sample
