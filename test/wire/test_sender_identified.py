@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import time
+from contextlib import contextmanager
 
 import pytest
 import rclpy
@@ -18,6 +19,30 @@ from afti_fcs.wire.startup import EXECUTORS
 
 EXECUTOR_CLASSES = {"single_threaded": SingleThreadedExecutor, "events": EventsExecutor}
 
+
+@contextmanager
+def _node_on(executor_name: str, domain: int, name: str):
+    """(executor, node) in a context of their own on ``domain``; torn down in the order the EventsExecutor needs."""
+    context = rclpy.Context()
+    rclpy.init(context=context, domain_id=domain)
+    try:
+        executor = EXECUTOR_CLASSES[executor_name](context=context)
+        node = Node(name, context=context)
+        yield executor, node
+        executor.shutdown()  # before the subscriptions go: the EventsExecutor holds their callbacks
+        for waitable in list(node.waitables):
+            waitable.destroy()
+        node.destroy_node()
+    finally:
+        context.try_shutdown()
+
+
+def _spin_until(executor, done, timeout_s: float = 10.0) -> None:
+    deadline = time.monotonic() + timeout_s
+    while not done() and time.monotonic() < deadline:
+        executor.spin_once(timeout_sec=0.05)
+
+
 pytestmark = pytest.mark.graph
 
 
@@ -28,11 +53,7 @@ def test_the_binding_loads_here():
 
 @pytest.mark.parametrize("executor_name", EXECUTORS)
 def test_each_message_carries_its_publishers_gid(domain, executor_name):
-    context = rclpy.Context()
-    rclpy.init(context=context, domain_id=domain)
-    try:
-        executor = EXECUTOR_CLASSES[executor_name](context=context)
-        node = Node("sender_probe", context=context)
+    with _node_on(executor_name, domain, "sender_probe") as (executor, node):
         first = node.create_publisher(JointState, "/afti/identity_test", topics.SAMPLE_QOS)
         second = node.create_publisher(JointState, "/afti/identity_test", topics.SAMPLE_QOS)
         got: list[tuple[float, bytes]] = []
@@ -42,9 +63,7 @@ def test_each_message_carries_its_publishers_gid(domain, executor_name):
         executor.add_node(node)
         for k in range(6):
             (first if k % 2 == 0 else second).publish(JointState(name=["k"], position=[float(k)]))
-        deadline = time.monotonic() + 10.0
-        while len(got) < 6 and time.monotonic() < deadline:
-            executor.spin_once(timeout_sec=0.05)
+        _spin_until(executor, lambda: len(got) >= 6)
         assert [value for value, _ in got] == [float(k) for k in range(6)]
         graph = [bytes(info.endpoint_gid) for info in node.get_publishers_info_by_topic("/afti/identity_test")]
         assert len(graph) == 2 and all(len(gid) == GID_SIZE for gid in graph)
@@ -52,21 +71,12 @@ def test_each_message_carries_its_publishers_gid(domain, executor_name):
         assert senders[0::2] == [senders[0]] * 3 and senders[1::2] == [senders[1]] * 3
         assert senders[0] != senders[1] and set(senders[:2]) == set(graph)
         assert sub.get_publisher_count() == 2
-        executor.shutdown()  # before the subscription goes: the EventsExecutor holds its callback
-        sub.destroy()
-        node.destroy_node()
-    finally:
-        context.try_shutdown()
 
 
 @pytest.mark.parametrize("executor_name", EXECUTORS)
 def test_a_raw_subscription_hands_over_the_bytes_as_they_are_taken(domain, executor_name):
     """raw=True: the callback gets the serialized message; execute calls back before the executor awaits it."""
-    context = rclpy.Context()
-    rclpy.init(context=context, domain_id=domain)
-    try:
-        executor = EXECUTOR_CLASSES[executor_name](context=context)
-        node = Node("raw_probe", context=context)
+    with _node_on(executor_name, domain, "raw_probe") as (executor, node):
         pub = node.create_publisher(JointState, "/afti/raw_test", topics.SAMPLE_QOS)
         got: list[bytes] = []
         sub = SenderIdentifiedSubscription(
@@ -76,9 +86,7 @@ def test_a_raw_subscription_hands_over_the_bytes_as_they_are_taken(domain, execu
         sent = [JointState(name=["k"], position=[float(k)]) for k in range(3)]
         for msg in sent:
             pub.publish(msg)
-        deadline = time.monotonic() + 10.0
-        while len(got) < 3 and time.monotonic() < deadline:
-            executor.spin_once(timeout_sec=0.05)
+        _spin_until(executor, lambda: len(got) >= 3)
         assert all(isinstance(data, bytes) for data in got)
         assert [deserialize_message(data, JointState) for data in got] == sent
 
@@ -87,8 +95,3 @@ def test_a_raw_subscription_hands_over_the_bytes_as_they_are_taken(domain, execu
         assert got[-1] == b"raw bytes"
         with pytest.raises(StopIteration):
             pending.send(None)  # nothing left to do
-        executor.shutdown()
-        sub.destroy()
-        node.destroy_node()
-    finally:
-        context.try_shutdown()
