@@ -260,15 +260,20 @@ class ControllerNode(AftiNode):
         self.ready_pub.publish(Ready(self.get_name(), tuple(self.inputs)).to_msg(self.now_ns()))
 
     def _reject(self, exc: MessageError, stamp: int | None) -> None:
-        """Count and report a rejected input; ``stamp`` None: bytes too short to say their sample."""
+        """Count and report a rejected input; ``stamp`` None: bytes that are no JointState, so no sample of theirs.
+
+        In lockstep such bytes count against the sample awaited: each topic delivers in order, and a
+        rejected sample is skipped only once a later one is whole (SampleJoin.reject).
+        """
         self.rejected += 1
         self.get_logger().warning(f"rejected: {exc}; keeping the last valid value", throttle_duration_sec=1.0)
         self.publish_event(
             EventKind.INPUT_REJECTED, self.now_ns() if stamp is None else stamp, level=DiagnosticStatus.WARN,
             reason=str(exc),
         )  # fmt: skip
-        if self.mode is Mode.LOCKSTEP and stamp is not None:
-            self._sample_released(self.join.reject(sample_index(stamp, self.period_ns)))
+        if self.mode is Mode.LOCKSTEP:
+            k = self.join.next_index if stamp is None else sample_index(stamp, self.period_ns)
+            self._sample_released(self.join.reject(k))
 
     def _on_measurement(self, msg: bytes | JointState) -> None:
         """A measurement, as CDR bytes (the wire) or a JointState."""
@@ -505,6 +510,9 @@ class ControllerNode(AftiNode):
             "samples": self.samples,
             "overruns": self.overruns,
             "rejected_messages": self.rejected,
+            # the measurements and references taken, and of them those read straight from their bytes
+            "inputs_read": self.measurement_reader.reads + self.reference_reader.reads,
+            "inputs_read_directly": self.measurement_reader.direct_reads + self.reference_reader.direct_reads,
             "active_gains": self.law.active.value,
             "role": "standby" if self.standby else "primary",
             "commanding": self.active,

@@ -823,6 +823,9 @@ class PlantNode(AftiNode):
             "run_time_s": round(self._run_time_s(), 4),
             "failed_surfaces": ",".join(s.label for s in sorted(self.plant.failed)) or "none",
             "rejected_messages": self.rejected,
+            # the commands taken, and of them those read straight from their bytes (VectorReader)
+            "commands_read": self.command_reader.reads,
+            "commands_read_directly": self.command_reader.direct_reads,
             "controller_silent": self.timeout.timed_out,
             "late_samples": self.late_samples,
             "skipped_sampling_calls": self.skipped_calls,

@@ -109,6 +109,11 @@ class JointStateEncoder:
         self._append_count(body, 0)  # effort: empty
         self._template = bytes(body)
 
+    @property
+    def positions_at(self) -> int:
+        """Where the positions start in the encoded bytes (after the 4 bytes of encapsulation)."""
+        return len(self._ENCAPSULATION) + self._position_at
+
     @staticmethod
     def _pad(buf: bytearray, alignment: int) -> None:
         buf += bytes(-len(buf) % alignment)
@@ -190,6 +195,12 @@ def _checked(
     return array
 
 
+def _stamp_of_cdr(data: bytes) -> int:
+    """The header stamp (ns) of little-endian CDR bytes whose message begins with a std_msgs/Header."""
+    sec, nanosec = struct.unpack_from("<iI", data, len(JointStateEncoder._ENCAPSULATION))
+    return sec * _NS + nanosec
+
+
 class VectorReader:
     """Reads a per-sample JointState vector (its stamp and positions) from its CDR bytes, as read_vector would.
 
@@ -223,20 +234,27 @@ class VectorReader:
         layout = JointStateEncoder(names, frame_id)
         template = layout.encode(0, np.zeros(layout.n))
         self._size = len(template)
-        self._positions_at = len(layout._ENCAPSULATION) + layout._position_at
+        self._positions_at = layout.positions_at
         self._positions_end = self._positions_at + 8 * layout.n
         self._encapsulation = template[:4]
         self._fixed = template[_STAMP_END : self._positions_at]  # frame_id, names, the counts
         self._tail = template[self._positions_end :]  # the empty velocity and effort
+        self.reads = 0
+        self.direct_reads = 0  # of them, straight from the bytes (the graph's own senders'; /diagnostics says both)
 
     def stamp_of(self, message: bytes | JointState) -> int | None:
-        """The header stamp (ns) of ``message`` (CDR bytes or a JointState); None if the bytes are too short."""
-        if not isinstance(message, bytes | bytearray | memoryview):
+        """The header stamp (ns) of ``message`` (CDR bytes or a JointState); None if the bytes are no JointState.
+
+        For the report of a rejected message: the sample it was meant for.
+        """
+        if isinstance(message, JointState):
             return stamp_ns(message.header.stamp)
-        if len(message) < _STAMP_END or message[:2] not in (b"\x00\x00", b"\x00\x01"):
-            return None  # no plain CDR (big or little endian): where the stamp is, is not known
-        sec, nanosec = struct.unpack_from("<iI" if message[1] else ">iI", message, 4)
-        return sec * _NS + nanosec
+        if isinstance(message, bytes) and self._fits(message):
+            return _stamp_of_cdr(message)
+        try:
+            return stamp_ns(deserialize_message(bytes(message), JointState).header.stamp)
+        except Exception:  # noqa: BLE001 -- rclpy raises a bare RuntimeError on bytes it cannot parse
+            return None
 
     def read(self, message: bytes | JointState) -> tuple[int, np.ndarray]:
         """(stamp ns, positions) of ``message`` (CDR bytes as taken raw, or a JointState), checked.
@@ -246,10 +264,11 @@ class VectorReader:
         MessageError
             As :func:`read_vector`; or bytes that are no JointState.
         """
+        self.reads += 1
         if isinstance(message, bytes) and self._fits(message):
-            sec, nanosec = struct.unpack_from("<iI", message, 4)
+            self.direct_reads += 1
             values = np.frombuffer(message, "<f8", len(self.names), self._positions_at).copy()
-            return sec * _NS + nanosec, _checked(values, self.names, self.topic, "position", False, self.bounds)
+            return _stamp_of_cdr(message), _checked(values, self.names, self.topic, "position", False, self.bounds)
         if not isinstance(message, JointState):
             try:
                 message = deserialize_message(bytes(message), JointState)

@@ -17,7 +17,7 @@ from afti_fcs.recording.reader import open_recording
 from afti_fcs.recording.runs import load_run
 from afti_fcs.reports.comparison import differences
 from afti_fcs.wire import topics
-from afti_fcs.wire.messages import stamp_ns
+from afti_fcs.wire.messages import stamp_ns, status_values
 from afti_fcs.wire.records import FailureEvent, FailureStatus
 
 # The launcher passes this process's environment on to the nodes: ros_environ gives it the test's domain.
@@ -27,6 +27,10 @@ PER_SAMPLE = (
     topics.MEASUREMENT, topics.STATE, topics.SURFACES, topics.ACTUATOR_COMMAND, topics.REFERENCE,
     topics.ERROR, topics.INTEGRATOR, topics.TIMING,
 )  # fmt: skip
+
+
+def _of(msg, node: str) -> bool:
+    return bool(msg.status) and msg.status[0].name == f"afti_fcs/{node}"
 
 
 def _frame(name: str) -> str:
@@ -59,6 +63,13 @@ def test_twenty_second_lockstep_run_is_recorded_without_loss(tmp_path):
     # /clock every 5th sample (lockstep_clock_samples), t = 0, 0.1, ..., 20 s: the run's last sample is one.
     clock_s = [round(stamp_ns(m.clock) * 1e-9, 9) for _r, m in rec.decoded("/clock")]
     assert clock_s == [round(0.1 * i, 9) for i in range(201)]
+    # The loop's inputs came as the senders packed them, so each was read straight from its bytes (VectorReader).
+    plant = [status_values(m) for _r, m in rec.decoded(topics.DIAGNOSTICS.name) if _of(m, topics.PLANT_NODE)]
+    assert int(plant[-1]["commands_read"]) >= samples - 1  # its last status, at the end of the run
+    assert plant[-1]["commands_read_directly"] == plant[-1]["commands_read"]
+    for values in (status_values(m) for _r, m in rec.decoded(topics.DIAGNOSTICS.name)):
+        if "inputs_read" in values:  # the controller's
+            assert values["inputs_read_directly"] == values["inputs_read"]
     # Every stamped message of the graph has its topic's frame_id (test/recording/test_frames.py).
     frames = frames_of(run.mcap)
     assert frames.keys() >= {t.name for t in (*PER_SAMPLE, topics.FAILURE_STATUS)}

@@ -201,7 +201,8 @@ def _case_controller() -> ReconfigurableController:
 
 def test_controller_rejects_nan_wrong_length_and_implausible_values(ros_env, tmp_path, make_probe, processes):
     """Lockstep: a rejected measurement or reference leaves its sample open; no control step is run on it,
-    the integrator does not move, and the sample is skipped once a later one is whole."""
+    the integrator does not move, and the sample is skipped once a later one is whole. Bytes that are no
+    JointState are refused too (they have no sample of their own)."""
     probe = make_probe(subscribe=(topics.EVENTS, topics.DIAGNOSTICS))
     # The controller takes its inputs from their producers only (wire/sender_check.py): stand-ins by name.
     meas_pub = make_probe("plant_node").publisher(topics.MEASUREMENT)
@@ -229,6 +230,8 @@ def test_controller_rejects_nan_wrong_length_and_implausible_values(ros_env, tmp
         if k == 3:
             ref, ref_names = ref[:5], OUTPUT_NAMES[:5]
         ref_pub.publish(joint_state(k * T_NS, ref_names, ref))
+        if k == 1:
+            meas_pub.publish(b"\x00\x01\x00\x00" + b"\xff" * 40)  # no JointState, so no sample of its own
         meas_pub.publish(joint_state(k * T_NS, MEASUREMENT_NAMES, meas))
 
     answered = [0, 1, 4, 6]  # 2 and 3 were skipped when 4 was whole, 5 when 6 was
@@ -243,9 +246,9 @@ def test_controller_rejects_nan_wrong_length_and_implausible_values(ros_env, tmp
         # SI round trip of the inputs (x 0.3048 x 32.2 and back): a few ulp, amplified by K0/T ~ 50.
         np.testing.assert_allclose(msg.position, want, rtol=1e-9, atol=1e-12, err_msg=f"sample {k}")
 
-    wait_for(lambda: sum(e.kind == "input_rejected" for e in probe.events()) >= 3, 30.0, "three input_rejected events")
+    wait_for(lambda: sum(e.kind == "input_rejected" for e in probe.events()) >= 4, 30.0, "four input_rejected events")
     rejected = [e.detail("reason") for e in probe.events() if e.kind == "input_rejected"]
-    assert len(rejected) == 3
+    assert len(rejected) == 4
     # The two topics are separate subscriptions: the executor may serve a reference before a measurement,
     # so the rejections are matched by what they say, not by order.
     (nan_reason,) = [r for r in rejected if "non-finite" in r]
@@ -254,13 +257,15 @@ def test_controller_rejects_nan_wrong_length_and_implausible_values(ros_env, tmp
     assert topics.MEASUREMENT.name in nan_reason and "a_np" in nan_reason
     assert topics.REFERENCE.name in length_reason
     assert topics.MEASUREMENT.name in implausible_reason and "a_np" in implausible_reason
+    (garbage_reason,) = [r for r in rejected if "not a sensor_msgs/JointState" in r]
+    assert topics.MEASUREMENT.name in garbage_reason  # and sample 1 was still answered: the join did not stall
 
     def diagnosed() -> bool:
         return any(
-            s.get("rejected_messages") == "3" and s.get("samples") == "4" for s in probe.statuses("controller_node")
+            s.get("rejected_messages") == "4" and s.get("samples") == "4" for s in probe.statuses("controller_node")
         )
 
-    wait_for(diagnosed, 10.0, "controller diagnostics counting 3 rejections and 4 samples")
+    wait_for(diagnosed, 10.0, "controller diagnostics counting 4 rejections and 4 samples")
     assert proc.poll() is None, "the controller must keep running"
     assert proc.stop() == 0
 
@@ -368,8 +373,9 @@ def _rejections(probe) -> list[str]:
 
 def test_plant_rejects_bad_commands_without_filling_their_slot(ros_env, tmp_path, make_probe, processes):
     """Lockstep: a NaN command before the valid one for the same sample does not take its slot (the valid
-    one acts), bytes that are no JointState are refused, and a 1e300 command is rejected as implausible: the plant holds after lockstep_wait_s and
-    flies on instead of stopping (it used to end in "integration failed ... step size")."""
+    one acts), bytes that are no JointState are refused (they made the plant segfault), and a 1e300
+    command is rejected as implausible: the plant holds after lockstep_wait_s and flies on instead of
+    stopping (it used to end in "integration failed ... step size")."""
     probe = _stand_in_controller(make_probe, (topics.EVENTS, topics.SURFACES))
     command_pub = probe.publisher(topics.ACTUATOR_COMMAND)
     kick = np.zeros(7)

@@ -43,8 +43,10 @@ def test_the_senders_bytes_read_directly_as_the_message_reads(monkeypatch, names
     packed = JointStateEncoder(names, frame_id).encode(STAMP, values)
     want = read_vector(deserialize_message(packed, JointState), names, topic="/afti/test")
     _no_deserializing(monkeypatch)
-    stamp, got = _reader(names, frame_id, None).read(packed)
-    assert stamp == STAMP
+    reader = _reader(names, frame_id, None)
+    stamp, got = reader.read(packed)
+    assert stamp == STAMP and reader.stamp_of(packed) == STAMP
+    assert (reader.reads, reader.direct_reads) == (1, 1)
     np.testing.assert_array_equal(got, want)
     got[0] = 1.0  # a copy the node may keep and change, not a view of the message
 
@@ -61,6 +63,7 @@ def test_another_layout_reads_the_same_values():
             stamp, got = reader.read(given)
             assert stamp == STAMP
             np.testing.assert_array_equal(got, values)
+    assert (reader.reads, reader.direct_reads) == (4, 0)
 
 
 @pytest.mark.parametrize(
@@ -88,4 +91,5 @@ def test_bytes_that_are_no_joint_state_are_refused_with_a_reason():
     reader = VectorReader(SURFACE_NAMES, topic="/afti/actuator_command", bounds=COMMAND_BOUNDS)
     with pytest.raises(MessageError, match="/afti/actuator_command: not a sensor_msgs/JointState"):
         reader.read(b"\x00\x01\x00\x00" + b"\xff" * 40)
-    assert reader.stamp_of(b"\x00\x01\x00") is None  # too short to say its sample
+    assert reader.stamp_of(b"\x00\x01\x00\x00" + b"\xff" * 40) is None  # no sample of theirs to report
+    assert reader.stamp_of(b"\x00\x01\x00") is None
