@@ -227,9 +227,13 @@ class AftiNode(Node):
 
     # -- events and diagnostics -----------------------------------------
     def publish_event(
-        self, kind: EventKind, stamp: int, *, level: bytes = DiagnosticStatus.OK, **details: object
+        self, kind: EventKind, stamp: int | None, *, level: bytes = DiagnosticStatus.OK, **details: object
     ) -> RunEvent:
-        """Publish one run event (latched history on /afti/events), log it and return it."""
+        """Publish one run event (latched history on /afti/events), log it and return it.
+
+        ``stamp`` (ns): the sample it concerns; None: none is known (e.g. bytes that are no message), now.
+        """
+        stamp = self.now_ns() if stamp is None else stamp
         t_s = self.run_time_s(stamp)
         event = RunEvent(kind, self.get_name(), t_s, stamp, level, {k: _text(v) for k, v in details.items()})
         self.events_pub.publish(event.to_msg())

@@ -267,10 +267,7 @@ class ControllerNode(AftiNode):
         """
         self.rejected += 1
         self.get_logger().warning(f"rejected: {exc}; keeping the last valid value", throttle_duration_sec=1.0)
-        self.publish_event(
-            EventKind.INPUT_REJECTED, self.now_ns() if stamp is None else stamp, level=DiagnosticStatus.WARN,
-            reason=str(exc),
-        )  # fmt: skip
+        self.publish_event(EventKind.INPUT_REJECTED, stamp, level=DiagnosticStatus.WARN, reason=str(exc))
         if self.mode is Mode.LOCKSTEP:
             k = self.join.next_index if stamp is None else sample_index(stamp, self.period_ns)
             self._sample_released(self.join.reject(k))

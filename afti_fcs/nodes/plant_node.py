@@ -373,10 +373,7 @@ class PlantNode(AftiNode):
             self.rejected += 1
             self.get_logger().warning(f"rejected: {exc}; holding the last valid command", throttle_duration_sec=1.0)
             stamp = self.command_reader.stamp_of(msg)
-            self.publish_event(
-                EventKind.INPUT_REJECTED, self.now_ns() if stamp is None else stamp, level=DiagnosticStatus.WARN,
-                reason=str(exc),
-            )  # fmt: skip
+            self.publish_event(EventKind.INPUT_REJECTED, stamp, level=DiagnosticStatus.WARN, reason=str(exc))
             # A rejected command does not fill its lockstep slot: a valid one may still come; if none
             # does, the watchdog holds after lockstep_wait_s.
             return

@@ -192,6 +192,25 @@ def test_bad_start_is_one_line_and_status_2(bad_starts, case_id, node, named):
 # -- the controller rejects bad samples and keeps its last valid value ------------------------------------
 
 
+def _lone_controller(probe, make_probe, ros_env, tmp_path, processes, *, injector: bool):
+    """controller_node on CASE_FILE with stand-ins for its producers: (measurement, reference, status pub, process).
+
+    The controller takes its inputs from their producers only (wire/sender_check.py): the stand-ins go by their
+    names. ``probe`` takes the commands; ``injector``: the controller also hears a stand-in failure injector
+    (its status publisher, else None).
+    """
+    meas_pub = make_probe("plant_node").publisher(topics.MEASUREMENT)
+    ref_pub = make_probe("command_node").publisher(topics.REFERENCE)
+    status_pub = make_probe("failure_injector_node").publisher(topics.FAILURE_STATUS) if injector else None
+    command_sub = probe.subscribe(topics.ACTUATOR_COMMAND)
+    proc = start_node("controller_node", ros_env, tmp_path / "controller.log", params_file=CASE_FILE,
+                      params={"use_failure_injector": str(injector).lower()})  # fmt: skip
+    processes.append(proc)
+    endpoints = [p for p in (meas_pub, ref_pub, status_pub, command_sub) if p is not None]
+    wait_for(lambda: matched(*endpoints), START_TIMEOUT_S, "controller_node to match", process=proc)
+    return meas_pub, ref_pub, status_pub, proc
+
+
 def _case_controller() -> ReconfigurableController:
     # The node's objects for 0.9M g_command healthy (Table 5-1), reconfiguration on with the Table 5-2 design.
     healthy = design_case(load_case("0.9M", "g_command", ModelKind.HEALTHY)).gains
@@ -204,14 +223,7 @@ def test_controller_rejects_nan_wrong_length_and_implausible_values(ros_env, tmp
     the integrator does not move, and the sample is skipped once a later one is whole. Bytes that are no
     JointState are refused too (they have no sample of their own)."""
     probe = make_probe(subscribe=(topics.EVENTS, topics.DIAGNOSTICS))
-    # The controller takes its inputs from their producers only (wire/sender_check.py): stand-ins by name.
-    meas_pub = make_probe("plant_node").publisher(topics.MEASUREMENT)
-    ref_pub = make_probe("command_node").publisher(topics.REFERENCE)
-    command_sub = probe.subscribe(topics.ACTUATOR_COMMAND)
-    proc = start_node("controller_node", ros_env, tmp_path / "controller.log", params_file=CASE_FILE,
-                      params={"use_failure_injector": "false"})  # fmt: skip
-    processes.append(proc)
-    wait_for(lambda: matched(meas_pub, ref_pub, command_sub), START_TIMEOUT_S, "controller_node to match", process=proc)
+    meas_pub, ref_pub, _, proc = _lone_controller(probe, make_probe, ros_env, tmp_path, processes, injector=False)
 
     # Thesis units: y (ft/s, g, rad/s), x1_dot, v; small, deterministic, non-zero.
     rng = np.random.default_rng(1984)
@@ -275,15 +287,9 @@ def test_a_rejected_failure_status_span_costs_its_samples_nothing_more(ros_env, 
     leaves its span without a status; the next span fills the gap with "nothing changes", so every sample
     is still answered (without that, the join waited for sample 6 for ever)."""
     probe = make_probe(subscribe=(topics.EVENTS,))
-    meas_pub = make_probe("plant_node").publisher(topics.MEASUREMENT)
-    ref_pub = make_probe("command_node").publisher(topics.REFERENCE)
-    status_pub = make_probe("failure_injector_node").publisher(topics.FAILURE_STATUS)
-    command_sub = probe.subscribe(topics.ACTUATOR_COMMAND)
-    proc = start_node("controller_node", ros_env, tmp_path / "controller.log", params_file=CASE_FILE,
-                      params={"use_failure_injector": "true"})  # fmt: skip
-    processes.append(proc)
-    wait_for(lambda: matched(meas_pub, ref_pub, status_pub, command_sub), START_TIMEOUT_S, "controller_node to match",
-             process=proc)  # fmt: skip
+    meas_pub, ref_pub, status_pub, proc = _lone_controller(
+        probe, make_probe, ros_env, tmp_path, processes, injector=True
+    )
 
     healthy = FailureStatus("right_tail_floating", samples=5)
     bad = healthy.to_msg(5 * T_NS)
