@@ -62,6 +62,7 @@ from afti_fcs.wire import topics
 from afti_fcs.wire.given_parameters import parameters_for
 from afti_fcs.wire.messages import stamp_ns
 from afti_fcs.wire.scheduling import WakeupLatencyHold, set_normal_scheduler, set_realtime_priority
+from afti_fcs.wire.startup import EXECUTORS
 from afti_fcs.wire.topics import CONTROL_NODES
 
 T = 0.02
@@ -226,17 +227,25 @@ def _priority_refused(log_dir: Path, nodes: Iterable[str]) -> bool:
 
 
 def realtime_run(
-    executor: str, duration_s: float, work: Path, tag: str = "", *, priority: int | None = None
+    executor: str,
+    duration_s: float,
+    work: Path,
+    tag: str = "",
+    *,
+    priority: int | None = None,
+    recorder_executor: str | None = None,
 ) -> dict[str, object]:
-    """One real-time run with ``executor`` on every node; return its figures.
+    """One real-time run with ``executor`` on every control node; return its figures.
 
     ``priority``: the plant's and the controller's ``realtime_priority`` (None: the params file's, SCHED_FIFO 50).
+    ``recorder_executor``: the recorder's (None: its spec's default).
     """
     params = REALTIME_PARAMS
     flight_condition = parameters_for(yaml.safe_load(params.read_text()), "/plant_node")["flight_condition"]
     mcap = work / f"realtime_{executor}{tag}.mcap"
-    # The recorder stays on the SingleThreadedExecutor (raw subscriptions, see recorder_node).
     overrides = {name: {"executor": executor} for name in CONTROL_NODES}
+    if recorder_executor is not None:
+        overrides["recorder_node"] = {"executor": recorder_executor}
     overrides["plant_node"]["duration_s"] = str(duration_s)
     if priority is not None:
         for name in ("plant_node", "controller_node"):
@@ -387,6 +396,8 @@ def main() -> None:
     parser.add_argument("--paced-pings", type=int, default=500, help="round trips of the floor's ping-pong paced at T")
     parser.add_argument("--no-hogs", action="store_true", help="skip the run with both cores hogged")
     parser.add_argument("--no-cfs", action="store_true", help="skip the run on the normal scheduler")
+    parser.add_argument("--recorder-executor", choices=EXECUTORS, default=None,
+                        help="the recorder's executor (default: its spec's, events)")  # fmt: skip
     args = parser.parse_args()
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     print(f"ROS_DOMAIN_ID={os.environ.get('ROS_DOMAIN_ID', '0')}, {os.cpu_count()} CPUs")
@@ -413,9 +424,12 @@ def main() -> None:
         )
     with tempfile.TemporaryDirectory(prefix="afti_bench_") as tmp:
         work = Path(tmp)
-        results = [realtime_run(e, args.duration, work) for e in args.executors]
+        rec = args.recorder_executor
+        results = [realtime_run(e, args.duration, work, recorder_executor=rec) for e in args.executors]
         if not args.no_cfs:  # the same on the normal scheduler: what SCHED_FIFO buys
-            results.append(realtime_run(args.executors[-1], args.duration, work, tag="_cfs", priority=0))
+            results.append(
+                realtime_run(args.executors[-1], args.duration, work, tag="_cfs", priority=0, recorder_executor=rec)
+            )
         print(f"\nreal time, {args.duration:.0f} s per executor ({REALTIME_PARAMS.name}, all nodes + recorder);")
         print("fifo: the plant and the controller on SCHED_FIFO 50 (realtime_priority), cfs: the normal scheduler;")
         print("latencies in ms and (x) as a ratio to the paced floor's (one ping per T) of the same executor,")

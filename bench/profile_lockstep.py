@@ -40,7 +40,7 @@ CONTROL = [topics.PLANT_NODE, topics.CONTROLLER_NODE, topics.COMMAND_NODE, topic
 LOG_TIME = re.compile(r"\[(\d+\.\d+)\] \[plant_node\]: (.*)$")
 VARIANTS = ("recorded", "bare", "recorded_events", "bare_events")
 """recorded: the four control nodes and the recorder (fly_recorded's graph); bare: the four alone;
-_events: the four control nodes on the EventsExecutor (the recorder stays single_threaded)."""
+_events: the four control nodes on the EventsExecutor (the recorder on its default, events; --set changes it)."""
 
 
 def build_graph(variant: str, duration_s: float, log_dir: Path, extra: dict[str, dict[str, str]]) -> NodeGraph:

@@ -39,7 +39,9 @@ from afti_fcs.wire.topics import CONTROL_NODES
 POLICIES = tuple(p.value for p in IntegratorPolicy)
 
 EXECUTORS = ("single_threaded", "events")
-"""The rclpy executors the real-time demo flies, one run each (the recorder stays single_threaded)."""
+"""The rclpy executors the real-time demo flies, one run each (every node of the run, the recorder too)."""
+RUN_NODES = (*CONTROL_NODES, topics.RECORDER_NODE)
+"""The nodes of a real-time demo run: the four control nodes and the recorder."""
 
 
 @dataclass(frozen=True)
@@ -440,7 +442,7 @@ def run_realtime_demo(out: Path, *, echo=print) -> int:
         stem = f"realtime_{executor}"
         echo(f"  flying: executor '{executor}' ...")
         flown = fly_recorded(params, out / f"{stem}.mcap", out / "logs" / stem, label=f"ROS realtime {executor}",
-                             overrides={name: {"executor": executor} for name in CONTROL_NODES})  # fmt: skip
+                             overrides={name: {"executor": executor} for name in RUN_NODES})  # fmt: skip
         run = summarize_run(
             flown.mcap, executor=executor, duration_s=float(plant["duration_s"]), computation_delay_s=delay_s
         )

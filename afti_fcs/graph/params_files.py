@@ -173,8 +173,8 @@ design (delay_design: auto, the output predictor of afti_fcs.core.delay_design, 
 of delay; the thesis' design is unstable beyond 3.0 ms). The plant and the controller run on SCHED_FIFO
 (realtime_priority: 50; without root or CAP_SYS_NICE a warning and the normal scheduler), and the plant
 keeps idle CPUs quick to wake (cpu_wakeup_latency_us: 0, Linux PM QoS; without root a warning).
-`afti-fcs demo --realtime` flies it once per executor (-p executor:=events on the four control nodes
-for the second run).""",
+`afti-fcs demo --realtime` flies it once per executor (-p executor:=single_threaded on the four control
+nodes and the recorder for the first run, events for the second).""",
 }
 
 

@@ -2,8 +2,9 @@
 
 Subscribes to the afti topics (all of :data:`~afti_fcs.wire.topics.AFTI_TOPICS`
 and /clock by default, or the ``topics`` parameter), takes the serialized
-messages as they arrive (raw subscriptions: no deserialization on the hot path)
-and writes them with :class:`~afti_fcs.recording.writer.Rosbag2McapWriter`:
+messages as they arrive, each with rcl's message info (no deserialization on
+the hot path; :class:`~afti_fcs.wire.sender_identified.SenderIdentifiedSubscription`,
+which either executor serves) and writes them with :class:`~afti_fcs.recording.writer.Rosbag2McapWriter`:
 log time = receive time, publish time = the publisher's source timestamp.
 Known afti topics are subscribed with their own QoS (transient_local where the
 publisher latches, so latched gains/failure/events are caught), with a deep
@@ -63,6 +64,7 @@ from afti_fcs.wire import topics
 from afti_fcs.wire.lockstep import read_tick
 from afti_fcs.wire.parameters import declare
 from afti_fcs.wire.records import EventKind, FailureEvent, GainSet, Ready, RunEvent, RunMetadata
+from afti_fcs.wire.sender_identified import SenderIdentifiedSubscription, TakenInfo, sender_identity_available
 from afti_fcs.wire.startup import console_script
 
 CLOCK_TOPIC = topics.CLOCK_NAME
@@ -173,23 +175,42 @@ class RecorderNode(Node):
 
     def _subscribe(self, name: str, type_name: str, qos: QoSProfile) -> None:
         self._types[name] = type_name
+        msg_type, topic = message_class(type_name), self._on_wire(name)
+        if sender_identity_available():
+            # Taken through rcl with the message info (afti_fcs/wire/sender_identified.py): both executors serve
+            # it, where the Jazzy EventsExecutor fails on rclpy's raw subscription whose callback takes the info.
+            self._subs[name] = SenderIdentifiedSubscription(
+                self, msg_type, topic, lambda data, info, n=name: self._on_wake(n, data, info), qos,
+                raw=True, info=True,
+            )  # fmt: skip
+            return
         # No middleware-event handlers (incompatible QoS/type warnings): each costs the SingleThreadedExecutor
         # Python work in every wait-set rebuild (a fifth of the recorder's CPU in lockstep, py-spy), and the
         # recorder offers what the publishers offer (_adapted_qos).
         self._subs[name] = self.create_subscription(
-            message_class(type_name), self._on_wire(name), lambda data, info, n=name: self._on_wake(n, data, info),
+            msg_type, topic, lambda data, info, n=name: self._on_wake(n, data, TakenInfo.from_rclpy(info)),
             qos, raw=True, event_callbacks=SubscriptionEventCallbacks(use_default_callbacks=False),
         )  # fmt: skip
 
-    def _on_wake(self, name: str, data: bytes, info: dict) -> None:
+    @staticmethod
+    def _take(sub: object) -> list[tuple[bytes, TakenInfo]]:
+        """The messages queued on ``sub``, as (serialized bytes, info)."""
+        if isinstance(sub, SenderIdentifiedSubscription):
+            return sub.take_data()
+        taken = []
+        with sub.handle:
+            while (one := sub.handle.take_message(sub.msg_type, sub.raw)) is not None:
+                taken.append((one[0], TakenInfo.from_rclpy(one[1])))
+        return taken
+
+    def _on_wake(self, name: str, data: bytes, info: TakenInfo) -> None:
         """A subscription's callback: record its message, let more come for ``gather_s``, then take them all.
 
         Eleven messages a lockstep sample each cost the SingleThreadedExecutor a
         wait-set rebuild in Python (most of the recorder's CPU, py-spy; about
-        0.3 ms a wake-up here, against 0.05 ms on the EventsExecutor, which
-        cannot serve the recorder's subscriptions); taking the whole burst on
-        one wake-up leaves the executor a ready subscription with nothing to
-        take, which it skips. Waiting a few milliseconds first makes the burst
+        0.3 ms a wake-up here, against 0.05 ms on the EventsExecutor); taking
+        the whole burst on one wake-up leaves the executor a ready subscription
+        with nothing to take, which it skips. Waiting a few milliseconds first makes the burst
         several samples long, so the recorder no longer takes a core from the
         loop it records (bench/profile_lockstep.py).
         """
@@ -210,13 +231,12 @@ class RecorderNode(Node):
             took = False
             for name, sub in list(self._subs.items()):
                 try:
-                    with sub.handle:
-                        taken = sub.handle.take_message(sub.msg_type, sub.raw)
+                    taken = self._take(sub)
                 except Exception:  # noqa: BLE001 -- the middleware may be gone at shutdown
                     return
-                if taken is not None:
+                for data, info in taken:
                     took = True
-                    self._on_message(name, taken[0], taken[1])
+                    self._on_message(name, data, info)
             if not took:
                 return
 
@@ -249,12 +269,12 @@ class RecorderNode(Node):
             except RecordingWriteError:
                 self._stop_on_write_error()
 
-    def _on_message(self, name: str, data: bytes, info: dict) -> None:
+    def _on_message(self, name: str, data: bytes, info: TakenInfo) -> None:
         writer = self._writer
         if writer is None or writer.finished or writer.failed:
             return
-        received = int(info.get("received_timestamp") or 0) or time.time_ns()
-        sent = int(info.get("source_timestamp") or 0) or received
+        received = info.received_timestamp or time.time_ns()
+        sent = info.source_timestamp or received
         if name in _SIM_CLOCK_TOPICS:
             self._sim_ns = cdr_stamp_ns(data)
         try:
@@ -269,7 +289,7 @@ class RecorderNode(Node):
                 data,
                 log_time_ns=received,
                 publish_time_ns=sent,
-                sequence=int(info.get("publication_sequence_number") or 0),
+                sequence=info.publication_sequence_number,
                 sim_time_ns=self._sim_ns,
             )
         except RecordingWriteError:

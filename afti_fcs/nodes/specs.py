@@ -418,9 +418,7 @@ RECORDER = NodeParameters(
                       "(0: take each as it comes); log times stay the middleware's receive times",
                       unit="s", low=0.0, high=0.1),
         ParameterSpec("compression", P.STRING, "none", "chunk compression", choices=("none", "zstd", "lz4")),
-        # rclpy 7.1's EventsExecutor fails on raw subscriptions whose callback takes the message info (the recorder's).
-        EXECUTOR.but(default=EXECUTORS[0], choices=EXECUTORS[:1],
-                     description="rclpy executor (the recorder needs raw subscriptions)"),
+        EXECUTOR,
         _described(MODE, "", "lockstep or realtime ('': not said)"),
         _described(FLIGHT_CONDITION, "", "flight condition"),
         _described(MANEUVER, "", "maneuver"),

@@ -17,6 +17,11 @@ new-message callback). What it relies on: the layout of ``rmw_message_info_t``
 and ``rmw_gid_t`` in Jazzy's rmw (``RMW_GID_STORAGE_SIZE`` 16), and librcl and
 librcutils being loaded by rclpy (they are: its extension links them).
 :func:`sender_identity_available` says whether the binding works here.
+
+The same take keeps the message's timestamps and sequence number
+(:class:`TakenInfo`, ``info=True``): the recorder writes them as log and
+publish time, and the Jazzy EventsExecutor cannot serve rclpy's own raw
+subscription with message info.
 """
 
 from __future__ import annotations
@@ -25,7 +30,7 @@ import ctypes
 import ctypes.util
 from collections.abc import Awaitable, Callable
 from functools import cache
-from typing import Any
+from typing import Any, NamedTuple
 
 from rclpy.qos import QoSProfile
 from rclpy.serialization import deserialize_message
@@ -117,12 +122,36 @@ def sender_identity_available() -> bool:
     return True
 
 
+class TakenInfo(NamedTuple):
+    """What rcl says of a taken message: its timestamps (ns), its sequence number, its sender.
+
+    Also what the recorder writes (log time = ``received_timestamp``, publish
+    time = ``source_timestamp``): rclpy's raw subscription gives the same values
+    as a dict, but the Jazzy EventsExecutor cannot serve such a subscription.
+    """
+
+    source_timestamp: int
+    received_timestamp: int
+    publication_sequence_number: int
+    publisher_gid: bytes
+
+    @classmethod
+    def from_rclpy(cls, info: dict) -> TakenInfo:
+        """From rclpy's message-info dict (no sender GID there: 16 zero bytes)."""
+        return cls(
+            int(info.get("source_timestamp") or 0),
+            int(info.get("received_timestamp") or 0),
+            int(info.get("publication_sequence_number") or 0),
+            bytes(GID_SIZE),
+        )
+
+
 async def _done() -> None:
     """What :meth:`SenderIdentifiedSubscription.execute` returns for the executor to await: nothing left."""
 
 
 class SenderIdentifiedSubscription(Waitable):
-    """A subscription whose callback gets ``(message, sender_gid)``.
+    """A subscription whose callback gets ``(message, sender_gid)``, or ``(message, TakenInfo)``.
 
     Parameters
     ----------
@@ -133,11 +162,13 @@ class SenderIdentifiedSubscription(Waitable):
     topic : str
         Topic name (resolved like any subscription's: relative names take the node's namespace).
     callback : callable (message, bytes) -> None
-        Called for each message with the sender's 16-byte GID.
+        Called for each message with the sender's 16-byte GID (with ``info``: its :class:`TakenInfo`).
     qos : QoSProfile
         The subscription's QoS.
     raw : bool
         Hand the callback the serialized bytes as taken (the reader decodes them), not a message.
+    info : bool
+        Hand the callback the message's :class:`TakenInfo` instead of the sender's GID.
     """
 
     def __init__(
@@ -149,6 +180,7 @@ class SenderIdentifiedSubscription(Waitable):
         qos: QoSProfile,
         *,
         raw: bool = False,
+        info: bool = False,
     ) -> None:
         super().__init__(node.default_callback_group)
         from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
@@ -157,6 +189,7 @@ class SenderIdentifiedSubscription(Waitable):
         self.msg_type = msg_type
         self.callback = callback
         self.raw = raw
+        self.with_info = info
         check_for_type_support(msg_type)  # as create_subscription does: loads the type's C support if not yet
         with node.handle:
             self.handle = _rclpy.Subscription(node.handle, msg_type, topic, qos.get_c_qos_profile())
@@ -180,8 +213,8 @@ class SenderIdentifiedSubscription(Waitable):
         """The subscription has a message."""
         return self._index is not None and wait_set.is_ready("subscription", self._index)
 
-    def take_data(self) -> list[tuple[bytes, bytes]]:
-        """Every message waiting, as (serialized bytes, sender GID)."""
+    def take_data(self) -> list[tuple[bytes, TakenInfo]]:
+        """Every message waiting, as (serialized bytes, what rcl says of it)."""
         taken = []
         with self.handle:
             pointer = self.handle.pointer
@@ -194,11 +227,15 @@ class SenderIdentifiedSubscription(Waitable):
                 if rc != 0:
                     raise RuntimeError(f"rcl_take_serialized_message on {self.topic_name} returned {rc}")
                 data = ctypes.string_at(self._buffer.buffer, self._buffer.buffer_length)
-                taken.append((data, bytes(self._info.publisher_gid.data)))
+                i = self._info
+                sender = bytes(i.publisher_gid.data)
+                taken.append(
+                    (data, TakenInfo(i.source_timestamp, i.received_timestamp, i.publication_sequence_number, sender))
+                )
         return taken
 
-    def execute(self, taken_data: list[tuple[bytes, bytes]]) -> Awaitable[None]:
-        """Call the callback with each taken message (deserialized unless ``raw``) and its sender's GID.
+    def execute(self, taken_data: list[tuple[bytes, TakenInfo]]) -> Awaitable[None]:
+        """Call the callback with each taken message (deserialized unless ``raw``) and its sender's GID (or info).
 
         Not a coroutine, though both executors await what it returns: the
         EventsExecutor would otherwise run the work as a task on its next
@@ -206,8 +243,9 @@ class SenderIdentifiedSubscription(Waitable):
         a Python round of the spin loop between a message's arrival and its
         callback. Here the callback runs as the message is taken.
         """
-        for data, gid in taken_data or ():
-            self.callback(data if self.raw else deserialize_message(data, self.msg_type), gid)
+        for data, info in taken_data or ():
+            message = data if self.raw else deserialize_message(data, self.msg_type)
+            self.callback(message, info if self.with_info else info.publisher_gid)
         return _done()
 
     # -- life -------------------------------------------------------------

@@ -227,9 +227,9 @@ def test_the_demo_writes_summary_json_and_exits_1_when_a_run_is_unstable(batch, 
     assert status == 1
     warnings = [line for line in lines if line.startswith("afti-fcs: warning:")]
     assert len(warnings) == 1 and "\n" not in warnings[0] and "events: final A_np 8.00 g" in warnings[0]
-    # Each run on its executor, every control node (the recorder keeps its single-threaded one).
+    # Each run on its executor, every node of it: the four control nodes and the recorder.
     for executor, overrides in zip(EXECUTORS, flown_overrides):
-        assert overrides == {node: {"executor": executor} for node in topics.CONTROL_NODES}
+        assert overrides == {node: {"executor": executor} for node in (*topics.CONTROL_NODES, topics.RECORDER_NODE)}
     summary = json.loads((tmp_path / "summary.json").read_text(encoding="utf-8"))
     assert list(summary) == [*SUMMARY_KEYS, "runs"]
     assert summary["stable"] is False and summary["a_np_final_g"] == 8.0

@@ -16,7 +16,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import rclpy
 from rclpy.duration import Duration
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
 from rosbags.highlevel import AnyReader
 from sensor_msgs.msg import JointState
 from support.process import PARAMS, REPO, NodeProcess, matched, start_node, wait_for
@@ -25,7 +28,8 @@ from support.recordings import check_rosbag2_conformance, check_rosbags_reads
 from afti_fcs.cli.main import main as recording_main
 from afti_fcs.graph.demo import recorded_graph
 from afti_fcs.graph.launcher import node_command
-from afti_fcs.nodes.recorder_node import cdr_stamp_ns
+from afti_fcs.nodes import recorder_node
+from afti_fcs.nodes.recorder_node import RecorderNode, cdr_stamp_ns
 from afti_fcs.recording.reader import open_recording
 from afti_fcs.recording.repair import recover
 from afti_fcs.recording.runs import load_run
@@ -33,6 +37,7 @@ from afti_fcs.wire import topics
 from afti_fcs.wire.lockstep import TICK_NAMES, tick_position
 from afti_fcs.wire.messages import MEASUREMENT_NAMES, TIMING_NAMES, header, joint_state, stamp_ns
 from afti_fcs.wire.records import EventKind, GainSet, RunEvent
+from afti_fcs.wire.sender_identified import SenderIdentifiedSubscription
 
 pytestmark = pytest.mark.graph
 
@@ -69,10 +74,17 @@ def _stop(proc, sig: int) -> tuple[int, str]:
     return rc, proc.output()
 
 
-@pytest.mark.parametrize(("sig", "n"), [(signal.SIGINT, 1000), (signal.SIGTERM, 200)], ids=["SIGINT-20s", "SIGTERM-4s"])
-def test_recorder_keeps_every_message_and_finishes_on_signal(tmp_path, sig, ros_env, make_probe, processes, n):
+@pytest.mark.parametrize(
+    ("sig", "n", "executor"),
+    [(signal.SIGINT, 1000, "events"), (signal.SIGTERM, 200, "single_threaded")],
+    ids=["SIGINT-20s-events", "SIGTERM-4s-single_threaded"],
+)
+def test_recorder_keeps_every_message_and_finishes_on_signal(
+    tmp_path, sig, ros_env, make_probe, processes, n, executor
+):
     path = tmp_path / "run.mcap"
-    rec = _start_recorder(ros_env, tmp_path, path, flight_condition="0.9M", maneuver="g_command", mode="lockstep")
+    rec = _start_recorder(ros_env, tmp_path, path, flight_condition="0.9M", maneuver="g_command", mode="lockstep",
+                          executor=executor)  # fmt: skip
     processes.append(rec)
     probe = make_probe("test_publisher")
     pubs = {t.name: probe.publisher(t) for t in PUBLISHED + (topics.GAINS, topics.RUN_START)}
@@ -100,12 +112,51 @@ def test_recorder_keeps_every_message_and_finishes_on_signal(tmp_path, sig, ros_
     assert meta["flight_condition"] == "0.9M" and meta["healthy.K0"] == "[[1.0]]" and meta["mode"] == "lockstep"
     for m in recording.messages:
         assert m.publish_time_ns <= m.log_time_ns + 1_000_000  # sent before received (same host clock)
+    # The publisher's own count, as rcl took it with each message: 1, 2, ... n in the order sent.
+    assert [m.sequence for m in recording.messages if m.topic == topics.MEASUREMENT.name] == list(range(1, n + 1))
     check_rosbag2_conformance(path)
     assert check_rosbags_reads(path) == sum(counts.values())
     run = load_run(path)
     assert run.timing["period_s"].size == n
     assert run.event_time("reconfigured") == pytest.approx(5.1)
 
+
+
+@pytest.mark.parametrize("identified", [True, False], ids=["rcl_take", "rclpy_raw_fallback"])
+def test_each_message_keeps_its_times_and_sequence_number_either_way(tmp_path, domain, monkeypatch, identified):
+    """Taken through rcl (the default) or, without the ctypes binding, by rclpy's raw subscription: the same record."""
+    monkeypatch.setattr(recorder_node, "sender_identity_available", lambda: identified)
+    path = tmp_path / "r.mcap"
+    args = ["--ros-args", "-p", f"recorder_node:output_path:={path}", "-p", "recorder_node:topics:=[/afti/measurement]"]
+    rclpy.init(args=args, domain_id=domain)  # the default context: the node's
+    try:
+        executor = SingleThreadedExecutor()
+        rec = RecorderNode()
+        sender = Node("test_publisher")
+        pub = sender.create_publisher(JointState, topics.MEASUREMENT.name, topics.MEASUREMENT.qos)
+        executor.add_node(rec)
+        sub = rec._subs[topics.MEASUREMENT.name]  # noqa: SLF001
+        assert isinstance(sub, SenderIdentifiedSubscription) is identified
+        deadline = time.monotonic() + 20.0
+        while pub.get_subscription_count() < 1 and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.05)
+        before = time.time_ns()
+        for k in range(5):
+            pub.publish(joint_state(k * 20_000_000, MEASUREMENT_NAMES, [0.001 * k] * 14))
+        while rec._writer.counts.get(topics.MEASUREMENT.name, 0) < 5 and time.monotonic() < deadline:  # noqa: SLF001
+            executor.spin_once(timeout_sec=0.05)
+        after = time.time_ns()
+        rec.finish()
+        executor.shutdown()
+        sender.destroy_node()
+        rec.destroy_node()
+    finally:
+        rclpy.try_shutdown()
+    recorded = [m for m in open_recording(path).messages if m.topic == topics.MEASUREMENT.name]
+    assert [m.sequence for m in recorded] == [1, 2, 3, 4, 5]
+    assert [cdr_stamp_ns(m.data) for m in recorded] == [k * 20_000_000 for k in range(5)]
+    for m in recorded:
+        assert before <= m.publish_time_ns <= m.log_time_ns <= after
 
 def test_sigkill_loses_less_than_one_percent_of_older_messages(
     tmp_path, capsys, ros_env, make_probe, processes, record_property

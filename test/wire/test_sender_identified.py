@@ -14,7 +14,12 @@ from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 
 from afti_fcs.wire import topics
-from afti_fcs.wire.sender_identified import GID_SIZE, SenderIdentifiedSubscription, sender_identity_available
+from afti_fcs.wire.sender_identified import (
+    GID_SIZE,
+    SenderIdentifiedSubscription,
+    TakenInfo,
+    sender_identity_available,
+)
 from afti_fcs.wire.startup import EXECUTORS
 
 EXECUTOR_CLASSES = {"single_threaded": SingleThreadedExecutor, "events": EventsExecutor}
@@ -91,7 +96,32 @@ def test_a_raw_subscription_hands_over_the_bytes_as_they_are_taken(domain, execu
         assert [deserialize_message(data, JointState) for data in got] == sent
 
         # The work is done in execute itself, not in what it returns (a task on the next spin).
-        pending = sub.execute([(b"raw bytes", bytes(GID_SIZE))])
+        pending = sub.execute([(b"raw bytes", TakenInfo(0, 0, 0, bytes(GID_SIZE)))])
         assert got[-1] == b"raw bytes"
         with pytest.raises(StopIteration):
             pending.send(None)  # nothing left to do
+
+
+@pytest.mark.parametrize("executor_name", EXECUTORS)
+def test_with_info_each_message_comes_with_its_timestamps_and_sequence(domain, executor_name):
+    """info=True (the recorder's): source and receive times on the wall clock, in order; sequence numbers 1, 2, 3."""
+    with _node_on(executor_name, domain, "info_probe") as (executor, node):
+        pub = node.create_publisher(JointState, "/afti/info_test", topics.SAMPLE_QOS)
+        got: list[tuple[bytes, TakenInfo]] = []
+        SenderIdentifiedSubscription(
+            node, JointState, "/afti/info_test", lambda m, info: got.append((m, info)), topics.SAMPLE_QOS,
+            raw=True, info=True,
+        )  # fmt: skip
+        executor.add_node(node)
+        before = time.time_ns()
+        for k in range(3):
+            pub.publish(JointState(name=["k"], position=[float(k)]))
+        _spin_until(executor, lambda: len(got) >= 3)
+        after = time.time_ns()
+        infos = [info for _, info in got]
+        assert [info.publication_sequence_number for info in infos] == [1, 2, 3]
+        for info in infos:
+            assert before <= info.source_timestamp <= info.received_timestamp <= after
+        assert [i.source_timestamp for i in infos] == sorted(i.source_timestamp for i in infos)
+        graph = [bytes(i.endpoint_gid) for i in node.get_publishers_info_by_topic("/afti/info_test")]
+        assert {info.publisher_gid for info in infos} == set(graph)
