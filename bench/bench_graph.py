@@ -17,11 +17,14 @@ printed beside the paced floor and as a ratio to it. From the recording and /pro
 - callback count vs expected (run length / T): drift shows as a deficit;
 - latency: the measurement's departure (its publish time - its stamp, the frame
   boundary), sensor-to-command (command publish time - measurement stamp) and the
-  plant's own plant -> controller -> plant round trip (median/p99, its /diagnostics);
+  plant's own plant -> controller -> plant round trip (median/p99 of every command of
+  the run, to 10 us, from its last /diagnostics);
 - CPU per node process (user + system time over the run's wall time) and of the whole graph;
 - garbage collections per node (full ones and the longest pause, its /diagnostics);
 - the host beside the run: a cyclictest-like probe on SCHED_FIFO above the loop
-  (:data:`PROBE`), its latest wake-ups beside the loop's longest periods, at run time.
+  (:data:`PROBE`), its latest wake-ups beside the loop's longest periods, at run time,
+  and how many of the loop's periods longer than T + 2 ms overlap a stall of the probe
+  (a wake-up more than 2 ms late): those the machine took, not the loop.
 
 Then the same run once more with two busy-loop processes hogging both cores
 (started and ended here): did the loop stay stable? Last, the lockstep
@@ -173,10 +176,33 @@ while not stop:
     late.append((time.monotonic() - due, time.time()))
 late.sort(reverse=True)
 print(json.dumps({"refused": refused, "wakeups": len(late), "worst": late[:5],
-                  "over_5ms": sum(1 for d, _ in late if d > 0.005)}))
+                  "over_5ms": sum(1 for d, _ in late if d > 0.005),
+                  "stalls": [(d, t) for d, t in late[:5000] if d > 0.002]}))
 """
 """A cyclictest-like probe of the host: sleeps ``interval`` s again and again on SCHED_FIFO above the loop and
-says how late it woke (s), with the wall time (s since the epoch) of its five latest wake-ups."""
+says how late it woke (s), with the wall time (s since the epoch) of its five latest wake-ups and of every
+wake-up more than 2 ms late (its stalls)."""
+STALL_S = 0.002
+"""A loop period longer than T by this much is a long one; a probe wake-up this late is a stall of the host."""
+
+
+def long_periods_at_stalls(
+    timing: list[tuple[float, float]], stalls: list[tuple[float, float]], period_s: float = 0.02
+) -> tuple[int, int]:
+    """(loop periods longer than T + STALL_S, how many of them overlap a stall of the probe).
+
+    ``timing``: (period s, its sample's stamp s, system clock); the period ends at that sample's
+    start, some time after the stamp, so it covers [stamp - T, stamp + (period - T) + 1 ms].
+    ``stalls``: (how late s, wall time s of the wake-up); the stall covers [wake-up - late, wake-up].
+    """
+    long = [(p, t) for p, t in timing if p > period_s + STALL_S]
+    spans = [(wall - late, wall) for late, wall in stalls]
+    hit = sum(
+        1 for p, t in long if any(start < t + (p - period_s) + 0.001 and end > t - period_s for start, end in spans)
+    )
+    return len(long), hit
+
+
 PROBE_PRIORITY = 60
 """Above the loop's 50: a stall the probe sees is the machine's, not the loop's work."""
 
@@ -238,14 +264,13 @@ def realtime_run(
     """One real-time run with ``executor`` on every control node; return its figures.
 
     ``priority``: the plant's and the controller's ``realtime_priority`` (None: the params file's, SCHED_FIFO 50).
-    ``recorder_executor``: the recorder's (None: its spec's default).
+    ``recorder_executor``: the recorder's (None: ``executor``, as the real-time demo runs it).
     """
     params = REALTIME_PARAMS
     flight_condition = parameters_for(yaml.safe_load(params.read_text()), "/plant_node")["flight_condition"]
     mcap = work / f"realtime_{executor}{tag}.mcap"
     overrides = {name: {"executor": executor} for name in CONTROL_NODES}
-    if recorder_executor is not None:
-        overrides["recorder_node"] = {"executor": recorder_executor}
+    overrides[topics.RECORDER_NODE] = {"executor": recorder_executor or executor}
     overrides["plant_node"]["duration_s"] = str(duration_s)
     if priority is not None:
         for name in ("plant_node", "controller_node"):
@@ -290,6 +315,7 @@ def realtime_run(
     start_s = stamp_ns(rec.decoded(topics.RUN_START.name)[0][1].stamp) * 1e-9  # the plant's t = 0, system clock
     longest = [(period * 1e3, t - start_s) for period, t in sorted(timing, reverse=True)[:3]]
     host = dict(probe.result)
+    long_periods, at_stalls = long_periods_at_stalls(timing, host.pop("stalls", []), T)
     host["worst"] = [(late, wall - start_s) for late, wall in host.get("worst", [])]
     commands = rec.decoded(topics.ACTUATOR_COMMAND.name)
     sensor_to_command = np.array(
@@ -331,13 +357,18 @@ def realtime_run(
         "out_p50_ms": float(np.median(measurement_out) * 1e3),
         "s2c_p50_ms": float(np.median(sensor_to_command) * 1e3),
         "s2c_p99_ms": float(np.percentile(sensor_to_command, 99) * 1e3),
-        "rtt_p50_ms": float(last.get("command_latency_median_s", "nan")) * 1e3,
-        "rtt_p99_ms": float(last.get("command_latency_p99_s", "nan")) * 1e3,
+        # The whole run's (the plant's last 2000 commands before it kept them all).
+        "rtt_p50_ms": float(last.get("command_latency_run_median_s", last.get("command_latency_median_s", "nan")))
+        * 1e3,
+        "rtt_p99_ms": float(last.get("command_latency_run_p99_s", last.get("command_latency_p99_s", "nan"))) * 1e3,
+        "rtt_count": int(last.get("command_latency_run_count", 0)),
         "cpu": {name: cpu.get(name, 0.0) / wall[name] * 100.0 for name in graph.processes},
         "stable": not diverged(run),
         "gc": collector,
         "host": host,
         "longest_periods": longest,
+        "long_periods": long_periods,
+        "long_periods_at_stalls": at_stalls,
     }
 
 
@@ -396,8 +427,9 @@ def main() -> None:
     parser.add_argument("--paced-pings", type=int, default=500, help="round trips of the floor's ping-pong paced at T")
     parser.add_argument("--no-hogs", action="store_true", help="skip the run with both cores hogged")
     parser.add_argument("--no-cfs", action="store_true", help="skip the run on the normal scheduler")
-    parser.add_argument("--recorder-executor", choices=EXECUTORS, default=None,
-                        help="the recorder's executor (default: its spec's, events)")  # fmt: skip
+    parser.add_argument(
+        "--recorder-executor", choices=EXECUTORS, default=None, help="the recorder's executor (default: each run's)"
+    )
     args = parser.parse_args()
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     print(f"ROS_DOMAIN_ID={os.environ.get('ROS_DOMAIN_ID', '0')}, {os.cpu_count()} CPUs")
@@ -469,7 +501,8 @@ def main() -> None:
             loop = ", ".join(f"{p:.1f} ms at t = {t:.2f}" for p, t in r["longest_periods"])
             print(f"  {r['label']:16} probe: {host.get('wakeups', 0)} wake-ups, {host.get('over_5ms', 0)} late by "
                   f"> 5 ms, latest {worst or '-'}{' (' + host['refused'] + ')' if host.get('refused') else ''}; "
-                  f"loop: {loop}")  # fmt: skip
+                  f"loop: {loop}; {r['long_periods']} periods > {(T + STALL_S) * 1e3:.0f} ms, "
+                  f"{r['long_periods_at_stalls']} of them over a probe stall > {STALL_S * 1e3:.0f} ms")  # fmt: skip
         print("\ngarbage collections per node (generation 2, which walk every unfrozen object; longest pause):")
         for r in results:
             print(f"  {r['label']:16} " + "; ".join(f"{n} {g}" for n, g in sorted(r["gc"].items())))

@@ -92,6 +92,7 @@ from afti_fcs.nodes.base import AftiNode, Mode
 from afti_fcs.wire import topics
 from afti_fcs.wire.command_schedule import ON_TIME_TOLERANCE_S, CommandSchedule, Overrun
 from afti_fcs.wire.command_timeout import CommandTimeout
+from afti_fcs.wire.latency import LatencyHistogram
 from afti_fcs.wire.lockstep import (
     HELD,
     TICK_NAMES,
@@ -225,7 +226,8 @@ class PlantNode(AftiNode):
         self.ended = False  # departed (or not integrable): nothing more is integrated or published
         # Real time: a stale, future or pre-run command stamp is refused like a NaN (wire/stamps.py).
         self.fresh_commands = FreshStamps(topics.ACTUATOR_COMMAND.name, self.period_ns)
-        self.latencies: list[float] = []
+        self.latencies: list[float] = []  # the last 2000 round trips (s): the live figure
+        self.round_trips = LatencyHistogram()  # every one of the run: its percentiles
         self.started = False
         self.t_state = 0.0  # real time: run time of self.x
         self.late_samples = 0  # real time: sampling callbacks that came more than half a period late
@@ -392,8 +394,10 @@ class PlantNode(AftiNode):
             else:
                 # d > 0: it acts at its stamp + d (the state gets there at the next event), unless that has passed.
                 overrun = self.schedule.offer(self.run_time_s(t_ns), command, now)
-            self.latencies.append((self.get_clock().now().nanoseconds - t_ns) * 1e-9)
+            latency = (self.get_clock().now().nanoseconds - t_ns) * 1e-9
+            self.latencies.append(latency)
             del self.latencies[:-2000]
+            self.round_trips.add(latency)
             if self.schedule is not None:
                 if overrun is not None:
                     self._on_overrun(overrun)
@@ -832,8 +836,13 @@ class PlantNode(AftiNode):
         if self.schedule is not None and self.schedule.overruns:
             values["command_overrun_max_s"] = self.schedule.max_lateness_s
         if self.latencies:
+            # The last 2000 commands (40 s), then the whole run's (to 10 us, LatencyHistogram).
             values["command_latency_median_s"] = float(np.median(self.latencies))
             values["command_latency_p99_s"] = float(np.percentile(self.latencies, 99))
+            values["command_latency_run_count"] = self.round_trips.count
+            values["command_latency_run_median_s"] = self.round_trips.percentile(50.0)
+            values["command_latency_run_p99_s"] = self.round_trips.percentile(99.0)
+            values["command_latency_run_max_s"] = self.round_trips.max_s
         if self.mode is Mode.LOCKSTEP:
             values["waiting_for"] = ",".join(self.lockstep.waiting_for())
         if not self.started:

@@ -46,6 +46,7 @@ from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 from rclpy.qos import HistoryPolicy, QoSProfile
 from rclpy.serialization import deserialize_message
+from rclpy.subscription import Subscription
 
 from afti_fcs import __version__
 from afti_fcs.core.errors import ConfigError, MessageError
@@ -126,6 +127,12 @@ class RecorderNode(Node):
         self._gather_s = param("gather_s")
         compression = param("compression")
         self.executor_name = param("executor")
+        if self.executor_name == "events" and not sender_identity_available():
+            raise ConfigError(
+                "parameter 'executor': events needs the ctypes binding to librcl, which does not load here "
+                "(the Jazzy EventsExecutor cannot serve rclpy's raw subscriptions with message info); "
+                "use -p executor:=single_threaded"
+            )
         self._description = {
             key: param(key)
             for key in ("flight_condition", "maneuver", "case_id", "mode", "failure_time_s", "detection_delay_s",
@@ -148,7 +155,7 @@ class RecorderNode(Node):
         self._failure: FailureEvent | None = None
         self._writer.add_metadata(RUN_METADATA + "/start", self.run_metadata(final=False))
         self._writer.flush()  # a full disk here: RecordingWriteError, one line, exit 2 (run_node)
-        self._subs: dict[str, object] = {}
+        self._subs: dict[str, SenderIdentifiedSubscription | Subscription] = {}
         self._types: dict[str, str] = {}
         for name in self._topics:
             if name in _KNOWN:
@@ -180,20 +187,20 @@ class RecorderNode(Node):
             # Taken through rcl with the message info (afti_fcs/wire/sender_identified.py): both executors serve
             # it, where the Jazzy EventsExecutor fails on rclpy's raw subscription whose callback takes the info.
             self._subs[name] = SenderIdentifiedSubscription(
-                self, msg_type, topic, lambda data, info, n=name: self._on_wake(n, data, info), qos,
-                raw=True, info=True,
+                self, msg_type, topic, lambda taken, n=name: self._on_wake(n, taken), qos,
+                raw=True, info=True, batch=True,
             )  # fmt: skip
             return
         # No middleware-event handlers (incompatible QoS/type warnings): each costs the SingleThreadedExecutor
         # Python work in every wait-set rebuild (a fifth of the recorder's CPU in lockstep, py-spy), and the
         # recorder offers what the publishers offer (_adapted_qos).
         self._subs[name] = self.create_subscription(
-            msg_type, topic, lambda data, info, n=name: self._on_wake(n, data, TakenInfo.from_rclpy(info)),
+            msg_type, topic, lambda data, info, n=name: self._on_wake(n, [(data, TakenInfo.from_rclpy(info))]),
             qos, raw=True, event_callbacks=SubscriptionEventCallbacks(use_default_callbacks=False),
         )  # fmt: skip
 
     @staticmethod
-    def _take(sub: object) -> list[tuple[bytes, TakenInfo]]:
+    def _take(sub: SenderIdentifiedSubscription | Subscription) -> list[tuple[bytes, TakenInfo]]:
         """The messages queued on ``sub``, as (serialized bytes, info)."""
         if isinstance(sub, SenderIdentifiedSubscription):
             return sub.take_data()
@@ -203,8 +210,8 @@ class RecorderNode(Node):
                 taken.append((one[0], TakenInfo.from_rclpy(one[1])))
         return taken
 
-    def _on_wake(self, name: str, data: bytes, info: TakenInfo) -> None:
-        """A subscription's callback: record its message, let more come for ``gather_s``, then take them all.
+    def _on_wake(self, name: str, taken: list[tuple[bytes, TakenInfo]]) -> None:
+        """A subscription's callback: record what it took, let more come for ``gather_s``, then take them all.
 
         Eleven messages a lockstep sample each cost the SingleThreadedExecutor a
         wait-set rebuild in Python (most of the recorder's CPU, py-spy; about
@@ -214,13 +221,14 @@ class RecorderNode(Node):
         several samples long, so the recorder no longer takes a core from the
         loop it records (bench/profile_lockstep.py).
         """
-        self._on_message(name, data, info)
+        for data, info in taken:
+            self._on_message(name, data, info)
         if self._gather_s > 0.0:
             time.sleep(self._gather_s)
         self._take_waiting()
 
     def _take_waiting(self) -> None:
-        """Take the messages queued on every subscription, round robin, until none is left.
+        """Take the messages queued on every subscription, one subscription after the other, until none is left.
 
         Also the last step before the file is finished: what was received before the stop.
         """

@@ -414,8 +414,9 @@ RECORDER = NodeParameters(
         ParameterSpec("history_depth", P.INTEGER, 1000, "subscription history depth", low=1, high=100000),
         ParameterSpec("gather_s", P.DOUBLE, 0.005,
                       "wall time a wake-up lets further messages arrive before it takes them all: a lockstep sample "
-                      "brings about eleven, and each wake-up costs the SingleThreadedExecutor some 0.3 ms of Python "
-                      "(0: take each as it comes); log times stay the middleware's receive times",
+                      "brings about eleven, and each wake-up costs some 0.05 ms of Python on the EventsExecutor, "
+                      "0.3 ms on the SingleThreadedExecutor (0: take each as it comes); log times stay the "
+                      "middleware's receive times",
                       unit="s", low=0.0, high=0.1),
         ParameterSpec("compression", P.STRING, "none", "chunk compression", choices=("none", "zstd", "lz4")),
         EXECUTOR,

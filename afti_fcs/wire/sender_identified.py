@@ -156,19 +156,24 @@ class SenderIdentifiedSubscription(Waitable):
     Parameters
     ----------
     node : rclpy.node.Node
-        The node that owns it (it is added to the node's waitables and destroyed with it).
+        The node that owns it (it is added to the node's waitables; rclpy's ``destroy_node`` does not destroy
+        waitables: :meth:`destroy` it first where the process lives on).
     msg_type : type
         The ROS message class.
     topic : str
         Topic name (resolved like any subscription's: relative names take the node's namespace).
-    callback : callable (message, bytes) -> None
-        Called for each message with the sender's 16-byte GID (with ``info``: its :class:`TakenInfo`).
+    callback : callable
+        Called for each message as ``callback(message, sender_gid)`` (the 16-byte GID); with ``info``,
+        ``callback(message, taken_info)``; with ``batch``, once per take as ``callback([(message, ...), ...])``.
     qos : QoSProfile
         The subscription's QoS.
     raw : bool
         Hand the callback the serialized bytes as taken (the reader decodes them), not a message.
     info : bool
         Hand the callback the message's :class:`TakenInfo` instead of the sender's GID.
+    batch : bool
+        Hand the callback all that one take took, in order, in one call (the recorder writes a
+        burst, then lets the next gather).
     """
 
     def __init__(
@@ -176,11 +181,12 @@ class SenderIdentifiedSubscription(Waitable):
         node: Any,
         msg_type: type,
         topic: str,
-        callback: Callable[[Any, bytes], None],
+        callback: Callable[..., None],
         qos: QoSProfile,
         *,
         raw: bool = False,
         info: bool = False,
+        batch: bool = False,
     ) -> None:
         super().__init__(node.default_callback_group)
         from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
@@ -190,6 +196,7 @@ class SenderIdentifiedSubscription(Waitable):
         self.callback = callback
         self.raw = raw
         self.with_info = info
+        self.batch = batch
         check_for_type_support(msg_type)  # as create_subscription does: loads the type's C support if not yet
         with node.handle:
             self.handle = _rclpy.Subscription(node.handle, msg_type, topic, qos.get_c_qos_profile())
@@ -237,15 +244,28 @@ class SenderIdentifiedSubscription(Waitable):
     def execute(self, taken_data: list[tuple[bytes, TakenInfo]]) -> Awaitable[None]:
         """Call the callback with each taken message (deserialized unless ``raw``) and its sender's GID (or info).
 
+        With ``batch``, once with the list of them.
+
         Not a coroutine, though both executors await what it returns: the
         EventsExecutor would otherwise run the work as a task on its next
         spin, after spin_once has returned and been called again, which puts
         a Python round of the spin loop between a message's arrival and its
         callback. Here the callback runs as the message is taken.
         """
-        for data, info in taken_data or ():
-            message = data if self.raw else deserialize_message(data, self.msg_type)
-            self.callback(message, info if self.with_info else info.publisher_gid)
+        taken = taken_data or ()
+        delivered = (
+            (
+                data if self.raw else deserialize_message(data, self.msg_type),
+                info if self.with_info else info.publisher_gid,
+            )
+            for data, info in taken
+        )
+        if self.batch:
+            if taken:
+                self.callback(list(delivered))
+        else:
+            for message, about in delivered:
+                self.callback(message, about)
         return _done()
 
     # -- life -------------------------------------------------------------

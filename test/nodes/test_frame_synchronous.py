@@ -154,6 +154,15 @@ def test_realtime_overruns_are_counted_with_a_frame_of_delay(domain, tmp_path):
     # A round trip of a few ms against a 20 ms frame: most commands are on time, and the loop holds.
     commands = run.collector.count(topics.ACTUATOR_COMMAND)
     assert overruns < 0.5 * commands
+    # The plant's round trips: the whole run's (every command it took, to 10 us) and, over a run shorter
+    # than 2000 commands, the live figure of its last 2000 are of the same commands.
+    plant = [s for m in run.collector.got(topics.DIAGNOSTICS) for s in [m.status[0]] if s.name == "afti_fcs/plant_node"]
+    values = {kv.key: kv.value for kv in plant[-1].values}
+    assert commands - 2 <= int(values["command_latency_run_count"]) <= commands
+    run_median = float(values["command_latency_run_median_s"])
+    assert 0.0 < run_median < T
+    assert run_median == pytest.approx(float(values["command_latency_median_s"]), abs=1e-4)
+    assert run_median <= float(values["command_latency_run_p99_s"]) <= float(values["command_latency_run_max_s"])
     _, x_si = run.collector.vectors(topics.STATE)
     assert np.all(np.isfinite(x_si))
 

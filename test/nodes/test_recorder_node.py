@@ -26,6 +26,7 @@ from support.process import PARAMS, REPO, NodeProcess, matched, start_node, wait
 from support.recordings import check_rosbag2_conformance, check_rosbags_reads
 
 from afti_fcs.cli.main import main as recording_main
+from afti_fcs.core.errors import ConfigError
 from afti_fcs.graph.demo import recorded_graph
 from afti_fcs.graph.launcher import node_command
 from afti_fcs.nodes import recorder_node
@@ -121,13 +122,13 @@ def test_recorder_keeps_every_message_and_finishes_on_signal(
     assert run.event_time("reconfigured") == pytest.approx(5.1)
 
 
-
 @pytest.mark.parametrize("identified", [True, False], ids=["rcl_take", "rclpy_raw_fallback"])
 def test_each_message_keeps_its_times_and_sequence_number_either_way(tmp_path, domain, monkeypatch, identified):
     """Taken through rcl (the default) or, without the ctypes binding, by rclpy's raw subscription: the same record."""
     monkeypatch.setattr(recorder_node, "sender_identity_available", lambda: identified)
     path = tmp_path / "r.mcap"
-    args = ["--ros-args", "-p", f"recorder_node:output_path:={path}", "-p", "recorder_node:topics:=[/afti/measurement]"]
+    args = ["--ros-args", "-p", f"recorder_node:output_path:={path}", "-p", "recorder_node:topics:=[/afti/measurement]",
+            "-p", "recorder_node:executor:=single_threaded"]  # fmt: skip
     rclpy.init(args=args, domain_id=domain)  # the default context: the node's
     try:
         executor = SingleThreadedExecutor()
@@ -148,6 +149,8 @@ def test_each_message_keeps_its_times_and_sequence_number_either_way(tmp_path, d
         after = time.time_ns()
         rec.finish()
         executor.shutdown()
+        for waitable in list(rec.waitables):
+            waitable.destroy()
         sender.destroy_node()
         rec.destroy_node()
     finally:
@@ -155,8 +158,22 @@ def test_each_message_keeps_its_times_and_sequence_number_either_way(tmp_path, d
     recorded = [m for m in open_recording(path).messages if m.topic == topics.MEASUREMENT.name]
     assert [m.sequence for m in recorded] == [1, 2, 3, 4, 5]
     assert [cdr_stamp_ns(m.data) for m in recorded] == [k * 20_000_000 for k in range(5)]
-    for m in recorded:
-        assert before <= m.publish_time_ns <= m.log_time_ns <= after
+    for m in recorded:  # rcl's times, not the recorder's clock when it wrote (which would make them equal)
+        assert before <= m.publish_time_ns < m.log_time_ns <= after
+
+
+def test_without_the_rcl_binding_the_events_executor_is_one_line(tmp_path, domain, monkeypatch):
+    """rclpy's raw subscription with message info fails on the Jazzy EventsExecutor: refuse it at start-up."""
+    monkeypatch.setattr(recorder_node, "sender_identity_available", lambda: False)
+    path = tmp_path / "r.mcap"
+    rclpy.init(args=["--ros-args", "-p", f"recorder_node:output_path:={path}"], domain_id=domain)
+    try:
+        with pytest.raises(ConfigError, match=r"^parameter 'executor': events needs .*executor:=single_threaded$"):
+            RecorderNode()
+    finally:
+        rclpy.try_shutdown()
+    assert not path.exists()  # refused before the file was started
+
 
 def test_sigkill_loses_less_than_one_percent_of_older_messages(
     tmp_path, capsys, ros_env, make_probe, processes, record_property

@@ -125,3 +125,16 @@ def test_with_info_each_message_comes_with_its_timestamps_and_sequence(domain, e
         assert [i.source_timestamp for i in infos] == sorted(i.source_timestamp for i in infos)
         graph = [bytes(i.endpoint_gid) for i in node.get_publishers_info_by_topic("/afti/info_test")]
         assert {info.publisher_gid for info in infos} == set(graph)
+
+
+def test_batch_hands_over_one_take_in_one_call_in_order(domain):
+    """batch=True (the recorder's): one call per take with everything it took, and none for an empty take."""
+    with _node_on("single_threaded", domain, "batch_probe") as (executor, node):
+        calls: list[list] = []
+        sub = SenderIdentifiedSubscription(
+            node, JointState, "/afti/batch_test", calls.append, topics.SAMPLE_QOS, raw=True, info=True, batch=True
+        )
+        taken = [(bytes([k]), TakenInfo(k, k + 1, k, bytes(GID_SIZE))) for k in range(3)]
+        sub.execute(taken)
+        sub.execute([])
+        assert calls == [taken]
