@@ -47,7 +47,8 @@ class LatencyHistogram:
             self.above += 1
 
     def percentile(self, q: float) -> float:
-        """The ``q``-th percentile (0-100, s): the upper edge of its bin; beyond the bins, the largest seen.
+        """The ``q``-th percentile (0-100, s): the upper edge of its bin (at most the largest seen); beyond the bins,
+        the largest seen.
 
         NaN before the first latency.
         """
@@ -57,4 +58,4 @@ class LatencyHistogram:
         cumulative = np.cumsum(self.counts)
         if rank > cumulative[-1]:
             return self.max_s
-        return (int(np.searchsorted(cumulative, rank)) + 1) * self.bin_s
+        return min((int(np.searchsorted(cumulative, rank)) + 1) * self.bin_s, self.max_s)

@@ -155,10 +155,11 @@ def test_realtime_overruns_are_counted_with_a_frame_of_delay(domain, tmp_path):
     commands = run.collector.count(topics.ACTUATOR_COMMAND)
     assert overruns < 0.5 * commands
     # The plant's round trips: the whole run's (every command it took, to 10 us) and, over a run shorter
-    # than 2000 commands, the live figure of its last 2000 are of the same commands.
+    # than 2000 commands, the live figure of its last 2000 are of the same commands. Its last status
+    # heard (the final one may come after the collector stopped), each figure of that one status.
     plant = [s for m in run.collector.got(topics.DIAGNOSTICS) for s in [m.status[0]] if s.name == "afti_fcs/plant_node"]
     values = {kv.key: kv.value for kv in plant[-1].values}
-    assert commands - 2 <= int(values["command_latency_run_count"]) <= commands
+    assert 0 < int(values["command_latency_run_count"]) == int(values["commands_read"]) <= commands
     run_median = float(values["command_latency_run_median_s"])
     assert 0.0 < run_median < T
     assert run_median == pytest.approx(float(values["command_latency_median_s"]), abs=1e-4)

@@ -22,6 +22,14 @@ def test_percentiles_match_the_sorted_values_to_a_bin():
         exact = float(np.percentile(values, q, method="inverted_cdf"))  # nearest rank
         assert exact <= histogram.percentile(q) <= exact + histogram.bin_s
     assert histogram.max_s == values.max()
+    assert histogram.percentile(100.0) == values.max()  # a bin's upper edge, but never above the largest
+
+
+def test_a_percentile_is_never_above_the_largest_latency():
+    histogram = LatencyHistogram()
+    for v in (0.0010, 0.0035070):  # the largest sits low in its 10 us bin
+        histogram.add(v)
+    assert histogram.percentile(99.0) == 0.0035070
 
 
 def test_beyond_the_last_bin_the_largest_seen_and_before_any_nan():
