@@ -47,10 +47,9 @@ class LatencyHistogram:
             self.above += 1
 
     def percentile(self, q: float) -> float:
-        """The ``q``-th percentile (0-100, s): the upper edge of its bin (at most the largest seen); beyond the bins,
-        the largest seen.
+        """The ``q``-th percentile (0-100, s), exact to a bin, NaN before the first latency.
 
-        NaN before the first latency.
+        The upper edge of its bin, but never above the largest seen; beyond the bins, the largest seen.
         """
         if self.count == 0:
             return math.nan
