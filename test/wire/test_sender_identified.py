@@ -135,6 +135,6 @@ def test_batch_hands_over_one_take_in_one_call_in_order(domain):
             node, JointState, "/afti/batch_test", calls.append, topics.SAMPLE_QOS, raw=True, info=True, batch=True
         )
         taken = [(bytes([k]), TakenInfo(k, k + 1, k, bytes(GID_SIZE))) for k in range(3)]
-        sub.execute(taken)
-        sub.execute([])
+        for batch in (taken, []):
+            sub.execute(batch).close()  # the work is done in execute; what it returns has none left
         assert calls == [taken]
