@@ -357,11 +357,8 @@ def realtime_run(
         "out_p50_ms": float(np.median(measurement_out) * 1e3),
         "s2c_p50_ms": float(np.median(sensor_to_command) * 1e3),
         "s2c_p99_ms": float(np.percentile(sensor_to_command, 99) * 1e3),
-        # The whole run's (the plant's last 2000 commands before it kept them all).
-        "rtt_p50_ms": float(last.get("command_latency_run_median_s", last.get("command_latency_median_s", "nan")))
-        * 1e3,
-        "rtt_p99_ms": float(last.get("command_latency_run_p99_s", last.get("command_latency_p99_s", "nan"))) * 1e3,
-        "rtt_count": int(last.get("command_latency_run_count", 0)),
+        "rtt_p50_ms": float(last.get("command_latency_run_median_s", "nan")) * 1e3,  # every command of the run
+        "rtt_p99_ms": float(last.get("command_latency_run_p99_s", "nan")) * 1e3,
         "cpu": {name: cpu.get(name, 0.0) / wall[name] * 100.0 for name in graph.processes},
         "stable": not diverged(run),
         "gc": collector,

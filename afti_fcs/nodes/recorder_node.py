@@ -33,7 +33,6 @@ lockstep tick's last sample + 1).
 
 from __future__ import annotations
 
-import struct
 import sys
 import time
 from datetime import datetime
@@ -63,6 +62,7 @@ from afti_fcs.recording.writer import (
 )
 from afti_fcs.wire import topics
 from afti_fcs.wire.lockstep import read_tick
+from afti_fcs.wire.messages import cdr_stamp_ns
 from afti_fcs.wire.parameters import declare
 from afti_fcs.wire.records import EventKind, FailureEvent, GainSet, Ready, RunEvent, RunMetadata
 from afti_fcs.wire.sender_identified import SenderIdentifiedSubscription, TakenInfo, sender_identity_available
@@ -76,20 +76,6 @@ _SIM_CLOCK_TOPICS = (CLOCK_TOPIC, topics.MEASUREMENT.name)
 """Topics whose stamp is the sample instant t_k: the recorder's simulated clock."""
 _DECODED = (topics.GAINS.name, topics.FAILURE.name, topics.EVENTS.name, topics.TICK.name)
 """Topics the recorder reads for the run metadata (rare messages, or only the first one)."""
-
-
-def cdr_stamp_ns(data: bytes) -> int | None:
-    """The leading builtin_interfaces/Time of a CDR message (ns), without deserializing it.
-
-    That is the header stamp of a stamped message (JointState, Header) and the
-    ``clock`` of rosgraph_msgs/Clock: each starts with sec (int32) and nanosec
-    (uint32) right after the 4-byte encapsulation header, whose second byte is
-    odd for little-endian.
-    """
-    if len(data) < 12:
-        return None
-    sec, nanosec = struct.unpack_from("<iI" if data[1] & 1 else ">iI", data, 4)
-    return sec * 1_000_000_000 + nanosec
 
 
 def _deep(qos: QoSProfile, depth: int) -> QoSProfile:

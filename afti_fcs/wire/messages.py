@@ -195,9 +195,17 @@ def _checked(
     return array
 
 
-def _stamp_of_cdr(data: bytes) -> int:
-    """The header stamp (ns) of little-endian CDR bytes whose message begins with a std_msgs/Header."""
-    sec, nanosec = struct.unpack_from("<iI", data, len(JointStateEncoder._ENCAPSULATION))
+def cdr_stamp_ns(data: bytes) -> int | None:
+    """The leading builtin_interfaces/Time of a CDR message (ns), without deserializing it.
+
+    That is the header stamp of a stamped message (JointState, Header) and the
+    ``clock`` of rosgraph_msgs/Clock: each starts with sec (int32) and nanosec
+    (uint32) right after the 4-byte encapsulation header, whose second byte is
+    odd for little-endian.
+    """
+    if len(data) < 12:
+        return None
+    sec, nanosec = struct.unpack_from("<iI" if data[1] & 1 else ">iI", data, 4)
     return sec * _NS + nanosec
 
 
@@ -250,7 +258,7 @@ class VectorReader:
         if isinstance(message, JointState):
             return stamp_ns(message.header.stamp)
         if isinstance(message, bytes) and self._fits(message):
-            return _stamp_of_cdr(message)
+            return cdr_stamp_ns(message)
         try:
             return stamp_ns(deserialize_message(bytes(message), JointState).header.stamp)
         except Exception:  # noqa: BLE001 -- rclpy raises a bare RuntimeError on bytes it cannot parse
@@ -268,7 +276,7 @@ class VectorReader:
         if isinstance(message, bytes) and self._fits(message):
             self.direct_reads += 1
             values = np.frombuffer(message, "<f8", len(self.names), self._positions_at).copy()
-            return _stamp_of_cdr(message), _checked(values, self.names, self.topic, "position", False, self.bounds)
+            return cdr_stamp_ns(message), _checked(values, self.names, self.topic, "position", False, self.bounds)
         if not isinstance(message, JointState):
             try:
                 message = deserialize_message(bytes(message), JointState)

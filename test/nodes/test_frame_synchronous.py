@@ -23,6 +23,7 @@ from afti_fcs.core.runs import default_duration_s, design_case, simulate_case
 from afti_fcs.core.simulation import SimulationOptions
 from afti_fcs.core.units import outputs_from_si, states_from_si
 from afti_fcs.wire import topics
+from afti_fcs.wire.messages import status_values
 from afti_fcs.wire.records import EventKind, RunEvent
 
 pytestmark = pytest.mark.graph
@@ -157,8 +158,8 @@ def test_realtime_overruns_are_counted_with_a_frame_of_delay(domain, tmp_path):
     # The plant's round trips: the whole run's (every command it took, to 10 us) and, over a run shorter
     # than 2000 commands, the live figure of its last 2000 are of the same commands. Its last status
     # heard (the final one may come after the collector stopped), each figure of that one status.
-    plant = [s for m in run.collector.got(topics.DIAGNOSTICS) for s in [m.status[0]] if s.name == "afti_fcs/plant_node"]
-    values = {kv.key: kv.value for kv in plant[-1].values}
+    plant = [m for m in run.collector.got(topics.DIAGNOSTICS) if m.status[0].name == "afti_fcs/plant_node"]
+    values = status_values(plant[-1])
     assert 0 < int(values["command_latency_run_count"]) == int(values["commands_read"]) <= commands
     run_median = float(values["command_latency_run_median_s"])
     assert 0.0 < run_median < T

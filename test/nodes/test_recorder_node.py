@@ -30,13 +30,13 @@ from afti_fcs.core.errors import ConfigError
 from afti_fcs.graph.demo import recorded_graph
 from afti_fcs.graph.launcher import node_command
 from afti_fcs.nodes import recorder_node
-from afti_fcs.nodes.recorder_node import RecorderNode, cdr_stamp_ns
+from afti_fcs.nodes.recorder_node import RecorderNode
 from afti_fcs.recording.reader import open_recording
 from afti_fcs.recording.repair import recover
 from afti_fcs.recording.runs import load_run
 from afti_fcs.wire import topics
 from afti_fcs.wire.lockstep import TICK_NAMES, tick_position
-from afti_fcs.wire.messages import MEASUREMENT_NAMES, TIMING_NAMES, header, joint_state, stamp_ns
+from afti_fcs.wire.messages import MEASUREMENT_NAMES, TIMING_NAMES, cdr_stamp_ns, header, joint_state, stamp_ns
 from afti_fcs.wire.records import EventKind, GainSet, RunEvent
 from afti_fcs.wire.sender_identified import SenderIdentifiedSubscription
 
