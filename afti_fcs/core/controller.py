@@ -292,6 +292,8 @@ class ReconfigurableController:
         self._memory: PredictorMemory | None = None
         self._memory_owner: OutputPredictor | None = None
         self._check_predictors(gains, failed_gains)
+        self._command_map: np.ndarray | None = None  # F of command(), formed from the gains in use when needed
+        self._open: tuple | None = None  # the sample command() began and complete() ends
 
     @property
     def period_s(self) -> float:
@@ -312,6 +314,7 @@ class ReconfigurableController:
         self.failure = failure
         self.failed_surface = failure.surface
         self._mix = {ModelKind.HEALTHY: mixing_matrix(ModelKind.HEALTHY), ModelKind.FAILED: failure_mixing(failure)}
+        self._command_map = None
 
     def retarget(self, failed_gains: PorterGains | None, failure: Surface | FailureMode) -> None:
         """Reconfigure, when due, to ``failed_gains`` for ``failure`` instead (a bare Surface floats).
@@ -356,21 +359,75 @@ class ReconfigurableController:
         self.law.reconfigure(self.failed_gains, self.policy, swap_output_map(self.failure))
         self.active = ModelKind.FAILED
         self.reconfigured_at_s = t_s
+        self._command_map = None
 
-    def sample(self, t_s: float, v: np.ndarray, y: np.ndarray, x1dot: np.ndarray) -> SampleOutput:
-        """One sample at ``t_s``: swap gains if due, then u, e and the surface commands."""
+    def _form_command_map(self) -> np.ndarray:
+        """F, 7 x n, with c(k) = F [v, y, x1_dot, s, c(k-1) ... c(k-L), z] for the gains in use.
+
+        Eqs. A-5, A-6 and A-18 and the mixing in one map: c = Mix (K0 (v - w_fed) + K1 z) / T
+        with w_fed = y + M x1_dot, plus Gx x1_dot + Gs s + sum_j P_j c(k-j) for gains with an
+        :class:`OutputPredictor`. s and the past commands are there only with a predictor memory
+        (their columns zero for gains without a predictor).
+        """
+        gains = self.law.gains
+        on_e = self._mix[self.active] @ gains.K0 / self.period_s
+        on_z = self._mix[self.active] @ gains.K1 / self.period_s
+        predictor = predictor_of(gains)
+        blocks = [on_e, -on_e, -on_e @ gains.M]
+        if self._memory is not None and predictor is None:
+            blocks.append(np.zeros((N_SURFACES, self._memory.actuator_state.size + self._memory.past.size)))
+        elif self._memory is not None:
+            blocks[2] = -on_e @ (gains.M + predictor.measured_gain)
+            blocks += [-on_e @ predictor.actuator_gain, *(-on_e @ p for p in predictor.pending_gains)]
+        blocks.append(on_z)
+        return np.hstack(blocks)
+
+    def command(self, t_s: float, v: np.ndarray, y: np.ndarray, x1dot: np.ndarray) -> np.ndarray:
+        """Begin the sample at ``t_s``: swap gains if due and return the seven surface commands (rad; dT).
+
+        The commands come first, from one product with the map of :meth:`_form_command_map`
+        (a flight computer's output waits for nothing else); :meth:`complete` then computes
+        the rest of the sample and advances the integrator and the predictor. Thesis units.
+
+        Raises
+        ------
+        SimulationError
+            An input is not finite, or the last sample was not completed.
+        """
+        if self._open is not None:
+            raise SimulationError(f"sample at {self._open[0]:.3f} s begun but not completed")
         reconfigured = self.reconfiguration_due(t_s)
         if reconfigured:
             self.reconfigure_now(t_s)
+        if self._command_map is None:
+            self._command_map = self._form_command_map()
+        memory = self._memory
+        state = (memory.actuator_state, memory.past.ravel(), self.law.z) if memory is not None else (self.law.z,)
+        signal = np.concatenate((v, y, x1dot, *state))
+        if not np.isfinite(signal).all():
+            raise SimulationError("controller input is not finite (NaN or inf in v, y or x1_dot)")
+        command = self._command_map @ signal
+        self._open = (t_s, v, y, x1dot, command, reconfigured)
+        return command
+
+    def complete(self) -> SampleOutput:
+        """End the sample :meth:`command` began: u, e and w, then advance z (Eq. A-6) and the predictor."""
+        if self._open is None:
+            raise SimulationError("complete() without a sample begun by command()")
+        _t_s, v, y, x1dot, command, reconfigured = self._open
+        self._open = None
         w = self.law.feedback(y, x1dot)
         z = self.law.z.copy()
         predictor = predictor_of(self.law.gains)
-        if self._memory is None:
-            u, e = self.law.step(np.asarray(v, dtype=float), w)
-            command = self._mix[self.active] @ u
-        else:
-            fed = w if predictor is None else self._memory.predict(predictor, w, np.asarray(x1dot, dtype=float))
-            u, e = self.law.step(np.asarray(v, dtype=float), fed)
-            command = self._mix[self.active] @ u
+        fed = w
+        if self._memory is not None and predictor is not None:
+            fed = self._memory.predict(predictor, w, np.asarray(x1dot, dtype=float))
+        u, e = self.law.step(np.asarray(v, dtype=float), fed)
+        if self._memory is not None:
             self._memory.record(predictor or self._memory_owner, command)
         return SampleOutput(u=u, e=e, w=w, z=z, command=command, active=self.active, reconfigured=reconfigured)
+
+    def sample(self, t_s: float, v: np.ndarray, y: np.ndarray, x1dot: np.ndarray) -> SampleOutput:
+        """One sample at ``t_s``: swap gains if due, the surface commands, then u and e (command, then complete)."""
+        self.command(t_s, v, y, x1dot)
+        return self.complete()

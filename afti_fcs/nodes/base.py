@@ -73,6 +73,7 @@ class AftiNode(Node):
         if self.mode is Mode.LOCKSTEP and not use_sim_time:
             raise ConfigError("parameter 'use_sim_time' must be true in lockstep mode (the plant publishes /clock)")
         self.wall_clock = Clock(clock_type=ClockType.STEADY_TIME)
+        self._system_time = self.mode is Mode.REALTIME and not use_sim_time  # now_ns reads the system clock
         self.events_pub = self.create_publisher(DiagnosticArray, topics.EVENTS.relative, topics.EVENTS.qos)
         self.diagnostics_pub = self.create_publisher(
             DiagnosticArray, topics.DIAGNOSTICS.relative, topics.DIAGNOSTICS.qos
@@ -123,6 +124,8 @@ class AftiNode(Node):
 
     def _apply_runtime_parameters(self, params: list[Parameter]) -> None:
         for p in params:
+            if p.name == "use_sim_time":  # rclpy's own parameter: its clock follows it, so does now_ns
+                self._system_time = self.mode is Mode.REALTIME and not p.value
             if p.name in self._on_change:
                 value = self.PARAMETERS[p.name].check(p.value)
                 self._on_change[p.name](value)
@@ -222,7 +225,14 @@ class AftiNode(Node):
         return self.create_timer(period_s, callback, clock=self.wall_clock)
 
     def now_ns(self) -> int:
-        """The node's ROS time (sim time in lockstep, system time in real time), ns."""
+        """The node's ROS time (sim time in lockstep, system time in real time), ns.
+
+        Without sim time it reads the system clock itself, as rclpy's ROS clock does (CLOCK_REALTIME):
+        on the loop's critical path, with cold caches, ``get_clock().now()`` costs about 100 us here
+        (it builds a Time), ``time.time_ns()`` about 15.
+        """
+        if self._system_time:
+            return time.time_ns()
         return self.get_clock().now().nanoseconds
 
     # -- events and diagnostics -----------------------------------------

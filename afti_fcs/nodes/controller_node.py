@@ -52,7 +52,7 @@ from afti_fcs.core.units import (
     SURFACE_NAMES,
     outputs_from_si,
     outputs_to_si,
-    states_from_si,
+    states_to_si,
 )
 from afti_fcs.nodes import specs
 from afti_fcs.nodes.base import AftiNode, Mode
@@ -72,6 +72,8 @@ from afti_fcs.wire.stamps import FreshStamps
 from afti_fcs.wire.startup import console_script
 
 N_Y = len(OUTPUT_NAMES)
+MEASUREMENT_TO_SI = np.concatenate((outputs_to_si(np.ones(N_Y)), states_to_si(np.ones(len(MEASUREMENT_NAMES) - N_Y))))
+"""SI per thesis unit of each measurement entry (the outputs y, then the aircraft state rates x1_dot)."""
 REFERENCE_BOUNDS_SI = outputs_to_si(OUTPUT_BOUNDS)
 
 
@@ -277,8 +279,8 @@ class ControllerNode(AftiNode):
         try:
             t_ns, values = self.measurement_reader.read(msg)
             self._check_fresh(topics.MEASUREMENT.name, t_ns)
-            y = outputs_from_si(values[:N_Y])
-            x1dot = states_from_si(values[N_Y:])
+            thesis = values / MEASUREMENT_TO_SI  # y and x1_dot in one operation: each costs on the critical path
+            y, x1dot = thesis[:N_Y], thesis[N_Y:]
         except MessageError as exc:
             # No control step on a rejected measurement (it would move the integrator on a stale one); in
             # lockstep its sample stays open, and is skipped once a later one is whole (SampleJoin.reject).
@@ -444,22 +446,36 @@ class ControllerNode(AftiNode):
                     run_time_s=t_s,
                 )  # fmt: skip
         try:
-            out = self.law.sample(t_s, v, y, x1dot)
+            # The command goes out first; the rest of the sample (u, e, the integrator's and the
+            # predictor's update) is computed after, off the plant's critical path.
+            command = self.law.command(t_s, v, y, x1dot)
+            sent = self._send_command(stamp, command) if self.active else None
+            out = self.law.complete()
         except AftiError as exc:
             self.get_logger().error(f"sample at {t_s:.3f} s skipped: {exc}")
             return
-        if self.active:
-            self._send(stamp, out, wall)
+        if sent is not None:
+            self._send_rest(stamp, out, wall, *sent)
         elif stamp > self.primary_stamp:  # the primary has not answered it yet: wait for it
             self._held = (stamp, out, wall)
             self.takeover_timer.reset()
 
-    def _send(self, stamp: int, out, wall: float) -> None:
-        """Publish sample ``stamp``'s command, then its error, integrator and timing."""
-        self.command_pub.publish(self.command_cdr.encode(stamp, out.command))
-        # Latency and compute time end at the command's publish: what the plant waits for.
+    def _send_command(self, stamp: int, command: np.ndarray) -> tuple[float, float]:
+        """Publish sample ``stamp``'s command; return (perf_counter at the publish, latency s).
+
+        Latency and compute time end at the command's publish: what the plant waits for.
+        """
+        self.command_pub.publish(self.command_cdr.encode(stamp, command))
         done = time.perf_counter()
         latency = (self.now_ns() - stamp) * 1e-9 if self.mode is Mode.REALTIME else done - self._received_wall
+        return done, latency
+
+    def _send(self, stamp: int, out, wall: float) -> None:
+        """Publish sample ``stamp``'s command, then its error, integrator and timing."""
+        self._send_rest(stamp, out, wall, *self._send_command(stamp, out.command))
+
+    def _send_rest(self, stamp: int, out, wall: float, done: float, latency: float) -> None:
+        """After sample ``stamp``'s command: publish its error, integrator and timing."""
         self.error_pub.publish(self.output_cdr.encode(stamp, outputs_to_si(out.e)))
         self.integrator_pub.publish(self.output_cdr.encode(stamp, outputs_to_si(out.z)))
         period = 0.0 if self.previous_sample_wall is None else wall - self.previous_sample_wall

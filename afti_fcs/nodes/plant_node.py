@@ -370,7 +370,7 @@ class PlantNode(AftiNode):
         try:
             t_ns, command = self.command_reader.read(msg)
             if self.mode is Mode.REALTIME and self.started:
-                self.fresh_commands.check(t_ns, self.get_clock().now().nanoseconds, self.run_start_ns)
+                self.fresh_commands.check(t_ns, self.now_ns(), self.run_start_ns)
         except MessageError as exc:
             self.rejected += 1
             self.get_logger().warning(f"rejected: {exc}; holding the last valid command", throttle_duration_sec=1.0)
@@ -394,7 +394,7 @@ class PlantNode(AftiNode):
             else:
                 # d > 0: it acts at its stamp + d (the state gets there at the next event), unless that has passed.
                 overrun = self.schedule.offer(self.run_time_s(t_ns), command, now)
-            latency = (self.get_clock().now().nanoseconds - t_ns) * 1e-9
+            latency = (self.now_ns() - t_ns) * 1e-9
             self.latencies.append(latency)
             del self.latencies[:-2000]
             self.round_trips.add(latency)
@@ -552,7 +552,7 @@ class PlantNode(AftiNode):
         return self.lockstep.k * self.period_s if self.mode is Mode.LOCKSTEP else self.t_state
 
     def _wall_run_time_s(self) -> float:
-        return (self.get_clock().now().nanoseconds - self.run_start_ns) * 1e-9
+        return (self.now_ns() - self.run_start_ns) * 1e-9
 
     def _publish_measurement(self, stamp: int, k: int) -> None:
         """The measurement of sample k (its gust set), through the sensors' noise if any; then the surface sensors'."""
@@ -740,9 +740,8 @@ class PlantNode(AftiNode):
         latest, so a system clock that was stepped back cannot hold it.
         """
         boundary_ns = self.run_start_ns + round(frame * self.sample_s * 1e9)
-        clock = self.get_clock()
         give_up = self._monotonic() + self.wake_lead_s + WAKE_WAIT_MARGIN_S
-        while clock.now().nanoseconds < boundary_ns and self._monotonic() < give_up:
+        while self.now_ns() < boundary_ns and self._monotonic() < give_up:
             pass
         return self._wall_run_time_s()
 

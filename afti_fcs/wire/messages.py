@@ -7,6 +7,8 @@ so a node can warn and keep its last valid value.
 
 from __future__ import annotations
 
+import math
+import operator
 import struct
 from collections.abc import Mapping, Sequence
 
@@ -247,6 +249,8 @@ class VectorReader:
         self._encapsulation = template[:4]
         self._fixed = template[_STAMP_END : self._positions_at]  # frame_id, names, the counts
         self._tail = template[self._positions_end :]  # the empty velocity and effort
+        self._unpack = struct.Struct(f"<{layout.n}d").unpack_from
+        self._limits = [math.inf] * layout.n if bounds is None else [float(b) for b in bounds]
         self.reads = 0
         self.direct_reads = 0  # of them, straight from the bytes (the graph's own senders'; /diagnostics says both)
 
@@ -275,8 +279,12 @@ class VectorReader:
         self.reads += 1
         if isinstance(message, bytes) and self._fits(message):
             self.direct_reads += 1
-            values = np.frombuffer(message, "<f8", len(self.names), self._positions_at).copy()
-            return cdr_stamp_ns(message), _checked(values, self.names, self.topic, "position", False, self.bounds)
+            # Checked as Python floats, one array made: on the loop's critical path, with the caches
+            # cold after 20 ms idle, each numpy call costs 20-60 us (read went 210 -> 60 us here).
+            values = self._unpack(message, self._positions_at)
+            if not all(map(math.isfinite, values)) or not all(map(operator.le, map(abs, values), self._limits)):
+                _checked(np.array(values), self.names, self.topic, "position", False, self.bounds)  # raises
+            return cdr_stamp_ns(message), np.array(values)
         if not isinstance(message, JointState):
             try:
                 message = deserialize_message(bytes(message), JointState)

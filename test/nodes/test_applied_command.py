@@ -55,7 +55,7 @@ def _fly_plant(events: list[tuple[float, int | None]], extra: tuple[str, ...] = 
     node.measurement_pub = node.surfaces_pub = node.state_pub = node.clock_pub = _Capture()
     node.started, node.run_start_ns = True, 0
     node._wall_run_time_s = lambda: wall["t"]
-    node.get_clock = lambda: WallClock(wall)
+    WallClock(wall).stand_in_for(node)
     sent = {}
     for t, k in sorted(events, key=lambda e: e[0]):
         wall["t"] = t

@@ -85,7 +85,7 @@ def _fly(
         else:
             node._integrate_ahead = lambda: None
         node._wall_run_time_s = lambda: wall["t"]
-        node.get_clock = lambda: WallClock(wall)
+        WallClock(wall).stand_in_for(node)
         monotonic = {"t": 0.0, "reads": 0}
 
         def fake_monotonic() -> float:

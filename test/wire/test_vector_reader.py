@@ -71,6 +71,8 @@ def test_another_layout_reads_the_same_values():
     [
         (MEASUREMENT_NAMES, [0.0] * 13 + [math.nan], "non-finite position for d_r"),
         (MEASUREMENT_NAMES, [1e6] + [0.0] * 13, r"implausible position for u: 1e\+06"),
+        (MEASUREMENT_NAMES, [0.0] * 7 + [-math.inf] + [0.0] * 6, f"non-finite position for {MEASUREMENT_NAMES[7]}"),
+        (MEASUREMENT_NAMES, [math.inf] + [math.nan] * 13, f"non-finite position for {', '.join(MEASUREMENT_NAMES)}$"),
         (MEASUREMENT_NAMES[:-1], [0.0] * 13, "expected 14 position values, found 13"),
         (("a",) * 14, [0.0] * 14, "expected names"),
     ],
@@ -93,3 +95,28 @@ def test_bytes_that_are_no_joint_state_are_refused_with_a_reason():
         reader.read(b"\x00\x01\x00\x00" + b"\xff" * 40)
     assert reader.stamp_of(b"\x00\x01\x00\x00" + b"\xff" * 40) is None  # no sample of theirs to report
     assert reader.stamp_of(b"\x00\x01\x00") is None
+
+
+@pytest.mark.parametrize("i", range(len(MEASUREMENT_NAMES)))
+def test_a_value_at_its_bound_reads_from_bytes_and_the_next_float_beyond_does_not(monkeypatch, i):
+    """The bytes' check is exact: |value| <= bound passes (as read_vector), one ulp beyond is refused."""
+    _no_deserializing(monkeypatch)
+    reader = _reader()
+    bound = float(MEASUREMENT_BOUNDS_SI[i])
+    for sign in (1.0, -1.0):
+        at = np.zeros(len(MEASUREMENT_NAMES))
+        at[i] = sign * bound
+        _stamp, got = reader.read(JointStateEncoder(MEASUREMENT_NAMES, "body").encode(STAMP, at))
+        np.testing.assert_array_equal(got, at)
+        at[i] = np.nextafter(sign * bound, sign * math.inf)
+        with pytest.raises(MessageError, match=f"implausible position for {MEASUREMENT_NAMES[i]}:"):
+            reader.read(JointStateEncoder(MEASUREMENT_NAMES, "body").encode(STAMP, at))
+
+
+def test_without_bounds_any_finite_value_reads_and_no_infinity_does(monkeypatch):
+    _no_deserializing(monkeypatch)
+    reader = _reader(bounds=None)
+    _stamp, got = reader.read(JointStateEncoder(MEASUREMENT_NAMES, "body").encode(STAMP, [1e300] * 14))
+    np.testing.assert_array_equal(got, [1e300] * 14)
+    with pytest.raises(MessageError, match="non-finite position for u"):
+        reader.read(JointStateEncoder(MEASUREMENT_NAMES, "body").encode(STAMP, [math.inf] + [0.0] * 13))

@@ -1,0 +1,52 @@
+"""A node's ``now_ns``: the system clock in real time (read directly), the ROS clock with sim time.
+
+Real time reads ``time.time_ns()`` instead of rclpy's ``get_clock().now()``, which costs
+about 100 us with cold caches on the loop's critical path; both read CLOCK_REALTIME, so
+the two must agree. With ``use_sim_time`` (set at start or through the parameter
+service mid-run) it must follow rclpy's clock, which then runs on /clock (0 until one comes).
+"""
+
+from __future__ import annotations
+
+import time
+
+import pytest
+import rclpy
+from rclpy.parameter import Parameter
+
+pytestmark = pytest.mark.graph  # a node in this process: on the test's own domain
+
+
+def _plant(*params: str):
+    from afti_fcs.nodes.plant_node import PlantNode
+
+    base = ["flight_condition:=0.9M", "maneuver:=g_command", "use_failure_injector:=false", *params]
+    rclpy.init(args=["--ros-args", *[arg for p in base for arg in ("-p", p)]])
+    return PlantNode()
+
+
+def test_real_time_reads_the_system_clock_as_rclpy_does(ros_environ):
+    node = _plant("mode:=realtime", "use_sim_time:=false")
+    try:
+        before = time.time_ns()
+        ours = node.now_ns()
+        rclpys = node.get_clock().now().nanoseconds
+        after = time.time_ns()
+        assert before <= ours <= rclpys <= after
+        assert after - before < 50_000_000  # read together: within a scheduling hiccup
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+def test_with_sim_time_it_is_the_ros_clock_even_when_set_mid_run(ros_environ):
+    node = _plant("mode:=realtime", "use_sim_time:=false")
+    try:
+        assert node.now_ns() > 1_700_000_000 * 10**9  # the system clock: after 2023
+        node.set_parameters([Parameter("use_sim_time", value=True)])
+        assert node.now_ns() == node.get_clock().now().nanoseconds == 0  # sim time, no /clock yet
+        node.set_parameters([Parameter("use_sim_time", value=False)])
+        assert node.now_ns() > 1_700_000_000 * 10**9
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
