@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from enum import Enum
+from typing import NamedTuple
 
 import numpy as np
 
@@ -229,6 +230,17 @@ class PredictorMemory:
             self.past = np.vstack([command, self.past[:-1]])
 
 
+class _BegunSample(NamedTuple):
+    """What :meth:`ReconfigurableController.command` computed, for :meth:`~ReconfigurableController.complete`."""
+
+    t_s: float
+    v: np.ndarray
+    y: np.ndarray
+    x1dot: np.ndarray
+    command: np.ndarray
+    reconfigured: bool
+
+
 @dataclass(frozen=True)
 class SampleOutput:
     """What one controller sample computes (thesis units).
@@ -293,7 +305,7 @@ class ReconfigurableController:
         self._memory_owner: OutputPredictor | None = None
         self._check_predictors(gains, failed_gains)
         self._command_map: np.ndarray | None = None  # F of command(), formed from the gains in use when needed
-        self._open: tuple | None = None  # the sample command() began and complete() ends
+        self._open: _BegunSample | None = None  # the sample command() began and complete() ends
 
     @property
     def period_s(self) -> float:
@@ -311,10 +323,10 @@ class ReconfigurableController:
         return self._memory
 
     def _aim(self, failure: FailureMode) -> None:
+        self._command_map = None  # first: the mixing changes below
         self.failure = failure
         self.failed_surface = failure.surface
         self._mix = {ModelKind.HEALTHY: mixing_matrix(ModelKind.HEALTHY), ModelKind.FAILED: failure_mixing(failure)}
-        self._command_map = None
 
     def retarget(self, failed_gains: PorterGains | None, failure: Surface | FailureMode) -> None:
         """Reconfigure, when due, to ``failed_gains`` for ``failure`` instead (a bare Surface floats).
@@ -339,6 +351,7 @@ class ReconfigurableController:
                 )
         if self._memory is None:
             self._memory, self._memory_owner = PredictorMemory(owner), owner
+            self._command_map = None  # its signal now carries the memory
 
     def schedule_reconfiguration(self, time_s: float) -> None:
         """Swap gains at the first sample at or after ``time_s`` (no-op without failed gains)."""
@@ -362,12 +375,13 @@ class ReconfigurableController:
         self._command_map = None
 
     def _form_command_map(self) -> np.ndarray:
-        """F, 7 x n, with c(k) = F [v, y, x1_dot, s, c(k-1) ... c(k-L), z] for the gains in use.
+        """F with c(k) = F [v, y, x1_dot, s, c(k-1) ... c(k-L), z] for the gains in use (thesis units).
 
-        Eqs. A-5, A-6 and A-18 and the mixing in one map: c = Mix (K0 (v - w_fed) + K1 z) / T
-        with w_fed = y + M x1_dot, plus Gx x1_dot + Gs s + sum_j P_j c(k-j) for gains with an
-        :class:`OutputPredictor`. s and the past commands are there only with a predictor memory
-        (their columns zero for gains without a predictor).
+        Eqs. A-5, A-6 and A-18 and the mixing in one map: c = Mix (K0 (v - w_fed) + K1 z) / T,
+        where w_fed = y + M x1_dot, and for gains with an :class:`OutputPredictor` also
+        + Gx x1_dot + Gs s + sum_j P_j c(k-j). F is 7 x (6 + 6 + 8 + n_s + 7 L + 6); s and the
+        past commands are there only with a predictor memory (their columns zero for gains
+        without a predictor), else F is 7 x 26.
         """
         gains = self.law.gains
         on_e = self._mix[self.active] @ gains.K0 / self.period_s
@@ -392,10 +406,15 @@ class ReconfigurableController:
         Raises
         ------
         SimulationError
-            An input is not finite, or the last sample was not completed.
+            An input is not finite or of the wrong size, or the last sample was not completed.
         """
         if self._open is not None:
-            raise SimulationError(f"sample at {self._open[0]:.3f} s begun but not completed")
+            raise SimulationError(f"sample at {self._open.t_s:.3f} s begun but not completed")
+        if (len(v), len(y), len(x1dot)) != (N_OUTPUTS, N_OUTPUTS, N_AIRCRAFT_STATES):
+            raise SimulationError(
+                f"controller inputs of sizes {len(v)}, {len(y)}, {len(x1dot)} (v, y, x1_dot); "
+                f"expected {N_OUTPUTS}, {N_OUTPUTS}, {N_AIRCRAFT_STATES}"
+            )
         reconfigured = self.reconfiguration_due(t_s)
         if reconfigured:
             self.reconfigure_now(t_s)
@@ -405,13 +424,16 @@ class ReconfigurableController:
         state = (memory.actuator_state, memory.past.ravel(), self.law.z) if memory is not None else (self.law.z,)
         signal = np.concatenate((v, y, x1dot, *state))
         if not np.isfinite(signal).all():
-            raise SimulationError("controller input is not finite (NaN or inf in v, y or x1_dot)")
+            raise SimulationError("controller input is not finite (NaN or inf in v, y, x1_dot or the law's state)")
         command = self._command_map @ signal
-        self._open = (t_s, v, y, x1dot, command, reconfigured)
+        self._open = _BegunSample(t_s, v, y, x1dot, command, reconfigured)  # held by reference until complete()
         return command
 
     def complete(self) -> SampleOutput:
-        """End the sample :meth:`command` began: u, e and w, then advance z (Eq. A-6) and the predictor."""
+        """End the sample :meth:`command` began: u, e and w, then advance z (Eq. A-6) and the predictor.
+
+        Thesis units; the output's ``command`` is the very array :meth:`command` returned.
+        """
         if self._open is None:
             raise SimulationError("complete() without a sample begun by command()")
         _t_s, v, y, x1dot, command, reconfigured = self._open

@@ -446,14 +446,16 @@ class ControllerNode(AftiNode):
                     run_time_s=t_s,
                 )  # fmt: skip
         try:
-            # The command goes out first; the rest of the sample (u, e, the integrator's and the
-            # predictor's update) is computed after, off the plant's critical path.
             command = self.law.command(t_s, v, y, x1dot)
-            sent = self._send_command(stamp, command) if self.active else None
-            out = self.law.complete()
         except AftiError as exc:
             self.get_logger().error(f"sample at {t_s:.3f} s skipped: {exc}")
             return
+        # The command goes out first; the rest of the sample (u, e, the integrator's and the
+        # predictor's update) is computed after, off the plant's critical path, and whatever the send did.
+        try:
+            sent = self._send_command(stamp, command) if self.active else None
+        finally:
+            out = self.law.complete()
         if sent is not None:
             self._send_rest(stamp, out, wall, *sent)
         elif stamp > self.primary_stamp:  # the primary has not answered it yet: wait for it

@@ -351,7 +351,7 @@ class PlantNode(AftiNode):
             # Run time 0 is the sampling timer's phase, so its calls fall on the frame boundaries j T
             # (with d > 0, realtime_wake_lead_s before them: _realtime_sample waits out the rest).
             timer = self.create_timer(self.sample_s, self._realtime_sample)
-            next_call_ns = self.get_clock().now().nanoseconds + (timer.time_until_next_call() or 0)
+            next_call_ns = self.now_ns() + (timer.time_until_next_call() or 0)
             lead_s = self.wake_lead_s if self.schedule is not None else 0.0
             self.run_start_ns = next_call_ns - int(round((self.sample_s - lead_s) * 1e9))
         self.run_start_pub.publish(header(self.run_start_ns, topics.RUN_START.frame_id))

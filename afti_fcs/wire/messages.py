@@ -249,6 +249,8 @@ class VectorReader:
         self._encapsulation = template[:4]
         self._fixed = template[_STAMP_END : self._positions_at]  # frame_id, names, the counts
         self._tail = template[self._positions_end :]  # the empty velocity and effort
+        if bounds is not None and len(bounds) != layout.n:
+            raise ValueError(f"{topic}: {len(bounds)} bounds for {layout.n} entries")
         self._unpack = struct.Struct(f"<{layout.n}d").unpack_from
         self._limits = [math.inf] * layout.n if bounds is None else [float(b) for b in bounds]
         self.reads = 0

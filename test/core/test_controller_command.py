@@ -84,12 +84,42 @@ def test_the_command_is_the_law_and_the_sample_moves_no_state_until_completed(he
         out = ctl.complete()
         hand.advance(want, e)
         assert out.active is kind and out.reconfigured == (k == 3)
-        np.testing.assert_array_equal(out.command, command)  # what went out is what the sample records
+        assert out.command is command  # what went out is what the sample records
         np.testing.assert_allclose(out.e, e, rtol=1e-12, atol=1e-12)
         np.testing.assert_allclose(ctl.law.z, hand.z, rtol=1e-11, atol=1e-13)
         np.testing.assert_allclose(memory.actuator_state, hand.s, rtol=1e-11, atol=1e-13)
+        np.testing.assert_allclose(memory.past, np.array(hand.past), rtol=1e-11, atol=1e-13)
         if k >= 3:
             assert command[Surface.RIGHT_TAIL] == 0.0  # the floating tail gets no command (Eq. 2-41)
+
+
+def test_a_retarget_that_brings_a_predictor_flies_it_from_the_swap():
+    """Thesis gains and no failed gains (no predictor memory, a 26-column map), then the detector names the
+    failure and the predictive failed gains come by retarget: the memory and a new map fly from the swap."""
+    healthy, failed = _gains(ModelKind.HEALTHY, False), _gains(ModelKind.FAILED, True)
+    ctl = ReconfigurableController(healthy)
+    assert ctl.predictor_memory is None
+    hand = _HandLaw(predictor_of(failed))
+    mix = {ModelKind.HEALTHY: mixing_matrix(ModelKind.HEALTHY), ModelKind.FAILED: mixing_matrix(ModelKind.FAILED)}
+    for k in range(7):
+        if k == 2:
+            ctl.retarget(failed, Surface.RIGHT_TAIL)
+            ctl.schedule_reconfiguration(SWAP_S)
+        kind = ModelKind.HEALTHY if k < 3 else ModelKind.FAILED
+        v, y, x1dot = _inputs(k)
+        want, e = hand.command(healthy if kind is ModelKind.HEALTHY else failed, mix[kind], v, y, x1dot)
+        command = ctl.command(k * T, v, y, x1dot)
+        np.testing.assert_allclose(command, want, rtol=1e-11, atol=1e-11 * np.abs(want).max())
+        ctl.complete()
+        hand.advance(want, e)
+    np.testing.assert_allclose(ctl.predictor_memory.actuator_state, hand.s, rtol=1e-11, atol=1e-13)
+
+
+def test_inputs_of_the_wrong_size_give_no_command():
+    ctl = ReconfigurableController(_gains(ModelKind.HEALTHY, True))
+    v, y, x1dot = _inputs(0)
+    with pytest.raises(SimulationError, match=r"sizes 6, 8, 6 \(v, y, x1_dot\); expected 6, 6, 8"):
+        ctl.command(0.0, v, x1dot, y)  # y and x1_dot swapped: the same total length
 
 
 def test_a_begun_sample_must_be_completed_and_only_once():

@@ -2,8 +2,9 @@
 
 Real time reads ``time.time_ns()`` instead of rclpy's ``get_clock().now()``, which costs
 about 100 us with cold caches on the loop's critical path; both read CLOCK_REALTIME, so
-the two must agree. With ``use_sim_time`` (set at start or through the parameter
-service mid-run) it must follow rclpy's clock, which then runs on /clock (0 until one comes).
+the two must agree. With ``use_sim_time`` (set at start, or mid-run by ``set_parameters``
+as the parameter service sets it) it must follow rclpy's clock, which then runs on /clock
+(0 until one comes).
 """
 
 from __future__ import annotations
@@ -29,10 +30,13 @@ def test_real_time_reads_the_system_clock_as_rclpy_does(ros_environ):
     node = _plant("mode:=realtime", "use_sim_time:=false")
     try:
         before = time.time_ns()
-        ours = node.now_ns()
         rclpys = node.get_clock().now().nanoseconds
+        clock = node.get_clock
+        node.get_clock = lambda: pytest.fail("now_ns asked rclpy's clock")
+        ours = node.now_ns()
+        node.get_clock = clock
         after = time.time_ns()
-        assert before <= ours <= rclpys <= after
+        assert before <= rclpys <= ours <= after
         assert after - before < 50_000_000  # read together: within a scheduling hiccup
     finally:
         node.destroy_node()
@@ -47,6 +51,15 @@ def test_with_sim_time_it_is_the_ros_clock_even_when_set_mid_run(ros_environ):
         assert node.now_ns() == node.get_clock().now().nanoseconds == 0  # sim time, no /clock yet
         node.set_parameters([Parameter("use_sim_time", value=False)])
         assert node.now_ns() > 1_700_000_000 * 10**9
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+def test_real_time_on_sim_time_from_the_start_is_the_ros_clock(ros_environ):
+    node = _plant("mode:=realtime", "use_sim_time:=true")
+    try:
+        assert node.now_ns() == node.get_clock().now().nanoseconds == 0
     finally:
         node.destroy_node()
         rclpy.try_shutdown()

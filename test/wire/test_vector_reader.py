@@ -120,3 +120,8 @@ def test_without_bounds_any_finite_value_reads_and_no_infinity_does(monkeypatch)
     np.testing.assert_array_equal(got, [1e300] * 14)
     with pytest.raises(MessageError, match="non-finite position for u"):
         reader.read(JointStateEncoder(MEASUREMENT_NAMES, "body").encode(STAMP, [math.inf] + [0.0] * 13))
+
+
+def test_bounds_for_another_number_of_entries_are_refused():
+    with pytest.raises(ValueError, match="/afti/test: 13 bounds for 14 entries"):
+        _reader(bounds=MEASUREMENT_BOUNDS_SI[:-1])
