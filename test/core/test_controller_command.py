@@ -95,7 +95,8 @@ def test_the_command_is_the_law_and_the_sample_moves_no_state_until_completed(he
 
 def test_a_retarget_that_brings_a_predictor_flies_it_from_the_swap():
     """Thesis gains and no failed gains (no predictor memory, a 26-column map), then the detector names the
-    failure and the predictive failed gains come by retarget: the memory and a new map fly from the swap."""
+    failure and the predictive failed gains come by retarget: the memory (made empty then) and a new map fly.
+    """
     healthy, failed = _gains(ModelKind.HEALTHY, False), _gains(ModelKind.FAILED, True)
     ctl = ReconfigurableController(healthy)
     assert ctl.predictor_memory is None
@@ -105,6 +106,7 @@ def test_a_retarget_that_brings_a_predictor_flies_it_from_the_swap():
         if k == 2:
             ctl.retarget(failed, Surface.RIGHT_TAIL)
             ctl.schedule_reconfiguration(SWAP_S)
+            hand.s, hand.past = np.zeros_like(hand.s), [np.zeros(N_SURFACES)] * len(hand.past)  # made empty now
         kind = ModelKind.HEALTHY if k < 3 else ModelKind.FAILED
         v, y, x1dot = _inputs(k)
         want, e = hand.command(healthy if kind is ModelKind.HEALTHY else failed, mix[kind], v, y, x1dot)
