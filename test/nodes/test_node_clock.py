@@ -10,6 +10,8 @@ as the parameter service sets it) it must follow rclpy's clock, which then runs 
 from __future__ import annotations
 
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 
 import pytest
 import rclpy
@@ -18,17 +20,25 @@ from rclpy.parameter import Parameter
 pytestmark = pytest.mark.graph  # a node in this process: on the test's own domain
 
 
-def _plant(*params: str):
+@contextmanager
+def _plant(*params: str) -> Iterator:
+    """A PlantNode in this process with ``params`` (name:=value), destroyed after."""
     from afti_fcs.nodes.plant_node import PlantNode
 
     base = ["flight_condition:=0.9M", "maneuver:=g_command", "use_failure_injector:=false", *params]
     rclpy.init(args=["--ros-args", *[arg for p in base for arg in ("-p", p)]])
-    return PlantNode()
+    node = None
+    try:
+        node = PlantNode()
+        yield node
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
 
 
 def test_real_time_reads_the_system_clock_as_rclpy_does(ros_environ):
-    node = _plant("mode:=realtime", "use_sim_time:=false")
-    try:
+    with _plant("mode:=realtime", "use_sim_time:=false") as node:
         before = time.time_ns()
         rclpys = node.get_clock().now().nanoseconds
         clock = node.get_clock
@@ -38,28 +48,17 @@ def test_real_time_reads_the_system_clock_as_rclpy_does(ros_environ):
         after = time.time_ns()
         assert before <= rclpys <= ours <= after
         assert after - before < 50_000_000  # read together: within a scheduling hiccup
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
 
 
 def test_with_sim_time_it_is_the_ros_clock_even_when_set_mid_run(ros_environ):
-    node = _plant("mode:=realtime", "use_sim_time:=false")
-    try:
+    with _plant("mode:=realtime", "use_sim_time:=false") as node:
         assert node.now_ns() > 1_700_000_000 * 10**9  # the system clock: after 2023
         node.set_parameters([Parameter("use_sim_time", value=True)])
         assert node.now_ns() == node.get_clock().now().nanoseconds == 0  # sim time, no /clock yet
         node.set_parameters([Parameter("use_sim_time", value=False)])
         assert node.now_ns() > 1_700_000_000 * 10**9
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
 
 
 def test_real_time_on_sim_time_from_the_start_is_the_ros_clock(ros_environ):
-    node = _plant("mode:=realtime", "use_sim_time:=true")
-    try:
+    with _plant("mode:=realtime", "use_sim_time:=true") as node:
         assert node.now_ns() == node.get_clock().now().nanoseconds == 0
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
