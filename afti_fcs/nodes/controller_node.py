@@ -52,7 +52,6 @@ from afti_fcs.core.units import (
     SURFACE_NAMES,
     outputs_from_si,
     outputs_to_si,
-    states_to_si,
 )
 from afti_fcs.nodes import specs
 from afti_fcs.nodes.base import AftiNode, Mode
@@ -64,6 +63,7 @@ from afti_fcs.wire.messages import (
     TIMING_NAMES,
     JointStateEncoder,
     VectorReader,
+    measurement_from_si,
     stamp_ns,
 )
 from afti_fcs.wire.parameters import named
@@ -72,8 +72,6 @@ from afti_fcs.wire.stamps import FreshStamps
 from afti_fcs.wire.startup import console_script
 
 N_Y = len(OUTPUT_NAMES)
-MEASUREMENT_TO_SI = np.concatenate((outputs_to_si(np.ones(N_Y)), states_to_si(np.ones(len(MEASUREMENT_NAMES) - N_Y))))
-"""SI per thesis unit of each measurement entry (the outputs y, then the aircraft state rates x1_dot)."""
 REFERENCE_BOUNDS_SI = outputs_to_si(OUTPUT_BOUNDS)
 
 
@@ -279,8 +277,7 @@ class ControllerNode(AftiNode):
         try:
             t_ns, values = self.measurement_reader.read(msg)
             self._check_fresh(topics.MEASUREMENT.name, t_ns)
-            thesis = values / MEASUREMENT_TO_SI  # y and x1_dot in one operation: each costs on the critical path
-            y, x1dot = thesis[:N_Y], thesis[N_Y:]
+            y, x1dot = measurement_from_si(values)
         except MessageError as exc:
             # No control step on a rejected measurement (it would move the integrator on a stale one); in
             # lockstep its sample stays open, and is skipped once a later one is whole (SampleJoin.reject).

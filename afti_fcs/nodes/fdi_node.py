@@ -35,21 +35,22 @@ from sensor_msgs.msg import JointState
 from afti_fcs.core.errors import MessageError
 from afti_fcs.core.plausible import COMMAND_BOUNDS
 from afti_fcs.core.sensors import N_SURFACE_SENSORS, SURFACE_SENSOR_NAMES
-from afti_fcs.core.units import (
-    OUTPUT_NAMES,
-    SURFACE_NAMES,
-    outputs_from_si,
-    states_from_si,
-)
+from afti_fcs.core.units import SURFACE_NAMES
 from afti_fcs.nodes import specs
 from afti_fcs.nodes.base import AftiNode, Mode
 from afti_fcs.wire import topics
 from afti_fcs.wire.lockstep import sample_index
-from afti_fcs.wire.messages import MEASUREMENT_BOUNDS_SI, MEASUREMENT_NAMES, JointStateEncoder, read_vector, stamp_ns
+from afti_fcs.wire.messages import (
+    MEASUREMENT_BOUNDS_SI,
+    MEASUREMENT_NAMES,
+    JointStateEncoder,
+    measurement_from_si,
+    read_vector,
+    stamp_ns,
+)
 from afti_fcs.wire.records import DetectionRecord, EventKind, FdiStatus, Ready
 from afti_fcs.wire.startup import console_script
 
-N_Y = len(OUTPUT_NAMES)
 REALTIME_PENDING_SAMPLES = 50
 """Real time: samples of inputs kept while waiting for the rest of a sample (1 s at T = 0.02 s)."""
 
@@ -184,7 +185,7 @@ class FdiNode(AftiNode):
             )
         if k == 0 and self.mode is Mode.LOCKSTEP:
             self.status_pub.publish(FdiStatus().to_msg(0))  # sample 0: nothing to say yet
-        self.measurements[k] = (outputs_from_si(values[:N_Y]), states_from_si(values[N_Y:]))
+        self.measurements[k] = measurement_from_si(values)
         self._take()
 
     def _on_command(self, msg: JointState) -> None:

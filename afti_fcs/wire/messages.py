@@ -29,6 +29,22 @@ MEASUREMENT_NAMES: tuple[str, ...] = OUTPUT_NAMES + tuple(f"d_{s}" for s in STAT
 MEASUREMENT_BOUNDS_SI = np.concatenate([outputs_to_si(OUTPUT_BOUNDS), states_to_si(STATE_RATE_BOUNDS)])
 """Beyond these a /afti/measurement entry is junk, not flight (afti_fcs.core.plausible): rejected like NaN."""
 
+_MEASUREMENT_TO_SI = np.concatenate(
+    [outputs_to_si(np.ones(len(OUTPUT_NAMES))), states_to_si(np.ones(len(STATE_NAMES)))]
+)
+"""SI per thesis unit of each /afti/measurement entry."""
+
+
+def measurement_from_si(values_si: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(y, x1_dot) in the thesis' units from a /afti/measurement's entries (SI).
+
+    One division for both (on the controller's critical path each numpy call counts);
+    the same numbers as outputs_from_si and states_from_si of the two parts.
+    """
+    thesis = np.asarray(values_si, dtype=float) / _MEASUREMENT_TO_SI
+    return thesis[: len(OUTPUT_NAMES)], thesis[len(OUTPUT_NAMES) :]
+
+
 TIMING_NAMES: tuple[str, ...] = ("period_s", "compute_s", "latency_s", "overrun")
 """Entries of /afti/controller/timing."""
 
