@@ -42,3 +42,17 @@ def number(
         return value
 
     return parse
+
+
+def namespace(text: str) -> str:
+    """An argparse ``type``: a ROS namespace (``/jet2``; ``/`` the root), else a one-line error saying why."""
+    from rclpy.exceptions import InvalidNamespaceException
+    from rclpy.validate_namespace import validate_namespace
+
+    try:
+        validate_namespace(text)
+    except InvalidNamespaceException as exc:
+        # rclpy's message: "Invalid namespace: <why>:\n<text>\n<caret>"; its first line says why
+        why = str(exc).splitlines()[0].removeprefix("Invalid namespace: ").rstrip(":")
+        raise argparse.ArgumentTypeError(f"'{text}' is not a ROS namespace: {why}") from None
+    return text

@@ -107,14 +107,20 @@ def _message_class(type_name: str) -> type | None:
         return None
 
 
-def list_topics(window_s: float = 1.0, discovery_s: float = DISCOVERY_S) -> list[TopicInfo]:
-    """Every topic of the graph: types, publishing nodes, readers and the rate over ``window_s`` (s)."""
+def list_topics(window_s: float = 1.0, discovery_s: float = DISCOVERY_S, namespace: str = "") -> list[TopicInfo]:
+    """Every topic of the graph: types, publishing nodes, readers and the rate over ``window_s`` (s).
+
+    ``namespace`` (``/jet2``): only the topics in it (one aircraft of several on the domain); ``""``: all.
+    """
     from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
     with graph_session() as (node, spin_for):
         spin_for(discovery_s)
         rows = []
+        inside = namespace.rstrip("/") + "/"
         for name, types in sorted(node.get_topic_names_and_types()):
+            if not name.startswith(inside):
+                continue
             publishers = [
                 _qualified(i.node_namespace, i.node_name)
                 for i in node.get_publishers_info_by_topic(name)

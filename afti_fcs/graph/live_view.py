@@ -167,14 +167,19 @@ class Bridge:
         The Foxglove context the channels log into (the server's).
     names : sequence of str
         Topics to relay (each a known afti topic or /clock).
+    namespace : str
+        The graph's namespace (``/jet2``; ``""`` the root): each topic is read
+        there and relayed under the graph's own name (``/afti/measurement``),
+        which the layout plots.
     """
 
-    def __init__(self, node: Any, context: Any, names: Sequence[str]) -> None:
+    def __init__(self, node: Any, context: Any, names: Sequence[str], namespace: str = "") -> None:
         unknown = [n for n in names if n not in _TYPES]
         if unknown:
             raise LiveViewError(f"unknown topic(s) {', '.join(unknown)}; expected some of {', '.join(DEFAULT_TOPICS)}")
         self.node = node
         self.context = context
+        self.namespace = namespace
         self.pending = list(names)
         self.channels: dict[str, Any] = {}
         self.relayed: dict[str, int] = {}
@@ -189,7 +194,8 @@ class Bridge:
 
         added = []
         for name in list(self.pending):
-            qos = topics.offered_qos((i.qos_profile for i in self.node.get_publishers_info_by_topic(name)), 100)
+            wire = topics.in_namespace(name, self.namespace)
+            qos = topics.offered_qos((i.qos_profile for i in self.node.get_publishers_info_by_topic(wire)), 100)
             if qos is None:
                 continue
             type_name = _TYPES[name]
@@ -203,7 +209,7 @@ class Bridge:
                 self.relayed[name] += 1
 
             quiet = SubscriptionEventCallbacks(use_default_callbacks=False)  # no QoS warnings per topic
-            self.node.create_subscription(message_class(type_name), name, relay, qos, raw=True, event_callbacks=quiet)
+            self.node.create_subscription(message_class(type_name), wire, relay, qos, raw=True, event_callbacks=quiet)
             self.pending.remove(name)
             added.append(name)
         return added
@@ -214,12 +220,14 @@ def serve(
     port: int = DEFAULT_PORT,
     names: Sequence[str] = DEFAULT_TOPICS,
     duration_s: float | None = None,
+    namespace: str = "",
     log: Callable[[str], None] = print,
 ) -> dict[str, int]:
     """Serve the graph's topics on ws://127.0.0.1:``port`` until SIGINT/SIGTERM (or ``duration_s``).
 
-    ``port`` 0 takes a free one (the first line logged names it). Returns the
-    number of messages relayed per topic.
+    ``port`` 0 takes a free one (the first line logged names it); ``namespace``
+    (``/jet2``) serves the graph there, under the graph's own topic names. Returns
+    the number of messages relayed per topic.
     """
     import foxglove
 
@@ -233,13 +241,15 @@ def serve(
         raise LiveViewError(f"cannot serve on 127.0.0.1:{port}: {exc}") from None
     try:
         with stop_on_signals() as stop, graph_session() as (node, spin_for):
-            bridge = Bridge(node, context, names)
-            log(f"serving {len(names)} topics on ws://127.0.0.1:{server.port} (Foxglove: Open connection > "
+            bridge = Bridge(node, context, names, namespace)
+            where = f" of {namespace}" if namespace not in ("", "/") else ""
+            log(f"serving {len(names)} topics{where} on ws://127.0.0.1:{server.port} (Foxglove: Open connection > "
                 f"Foxglove WebSocket; layout: config/{LAYOUT_FILE}); Ctrl-C stops")  # fmt: skip
             end = None if duration_s is None else time.monotonic() + duration_s
             while not stop.is_set() and (end is None or time.monotonic() < end):
                 for name in bridge.subscribe_new():
-                    log(f"relaying {name}")
+                    wire = topics.in_namespace(name, namespace)
+                    log(f"relaying {wire}" if wire == name else f"relaying {wire} as {name}")
                 spin_for(SUBSCRIBE_POLL_S)
             return dict(bridge.relayed)
     finally:

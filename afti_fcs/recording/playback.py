@@ -116,6 +116,7 @@ def play(
     into_live_graph: bool = False,
     start_offset_s: float = 0.0,
     loop: bool = False,
+    namespace: str = "",
     args: list[str] | None = None,
     log=print,
 ) -> int:
@@ -137,6 +138,10 @@ def play(
         (so a recorder that is starting catches the first message).
     into_live_graph : bool
         Publish the loop's inputs even where a node of a live loop subscribes to them.
+    namespace : str
+        Play into the graph in this namespace (``/jet2``): the graph's topics go
+        where its nodes have them (:func:`~afti_fcs.wire.topics.in_namespace`),
+        any other recorded topic as recorded. ``""``: the root.
 
     Raises
     ------
@@ -174,9 +179,10 @@ def play(
                 type_name, metadata = rec.channels.get(name, ("", {}))
                 type_name = type_name or next(m.type_name for m in messages if m.topic == name)
                 depth = min(max(sum(1 for m in messages if m.topic == name), 1), 100000)
-                pubs[name] = node.create_publisher(message_class(type_name), name, _qos(name, metadata, depth))
+                wire = topics.in_namespace(name, namespace)
+                pubs[name] = node.create_publisher(message_class(type_name), wire, _qos(name, metadata, depth))
             if not into_live_graph:
-                _refuse_a_live_loop(node, [n for n in pubs if n in LOOP_INPUTS], stop)
+                _refuse_a_live_loop(node, [topics.in_namespace(n, namespace) for n in pubs if n in LOOP_INPUTS], stop)
             _wait_for_subscribers(pubs, wait_for_subscribers, wait_timeout_s, stop)
             played = _publish_on_time(pubs, messages, rate, stop)
             while loop and messages and not stop.is_set():
@@ -190,7 +196,8 @@ def play(
     if stop.is_set():
         # Raised here, after the clean-up, not wherever the signal happened to land.
         raise KeyboardInterrupt(f"played {played} of {len(messages)} messages")
-    log(f"played {played} messages on {len(pubs)} topics from {rec.path}")
+    where = f" into {namespace}" if namespace not in ("", "/") else ""
+    log(f"played {played} messages on {len(pubs)} topics{where} from {rec.path}")
     return played
 
 
@@ -235,7 +242,7 @@ def _wait_for_subscribers(pubs: dict, count: int, timeout_s: float, stop: thread
     deadline = time.monotonic() + timeout_s
     while any(p.get_subscription_count() < count for p in pubs.values()) and not stop.is_set():
         if time.monotonic() > deadline:
-            slow = [n for n, p in pubs.items() if p.get_subscription_count() < count]
+            slow = [p.topic_name for p in pubs.values() if p.get_subscription_count() < count]
             raise PlaybackError(f"no subscriber matched within {timeout_s} s on {', '.join(slow)}")
         stop.wait(0.01)
 

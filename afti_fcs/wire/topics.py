@@ -342,6 +342,19 @@ TYPE_NAMES: dict[str, str] = {t.name: t.type_name for t in AFTI_TOPICS} | {CLOCK
 """The interface of each of :data:`RECORDED_TOPIC_NAMES`."""
 
 
+def in_namespace(name: str, namespace: str) -> str:
+    """Where the graph's topic ``name`` (``/afti/measurement``, ``/clock``) is when the graph runs in ``namespace``.
+
+    As its nodes create it there (relative, /clock remapped into the namespace:
+    :data:`NAMESPACED_CLOCK_REMAP`): ``/jet2/afti/measurement``, ``/jet2/clock``.
+    A name that is not the graph's stays as given, as the recorder keeps it;
+    ``namespace`` ``""`` or ``"/"`` is the root, where every name stays.
+    """
+    if name not in TYPE_NAMES or namespace in ("", "/"):
+        return name
+    return namespace.rstrip("/") + name
+
+
 def sample_topics_of(nodes: tuple[str, ...] | list[str], switched_on: Iterable[str] = ()) -> tuple[Topic, ...]:
     """The per-sample (SAMPLE_QOS) topics that ``nodes`` publish: what a recorder of their run awaits.
 

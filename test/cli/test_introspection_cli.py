@@ -11,6 +11,7 @@ import sys
 import threading
 import time
 from collections.abc import Iterator
+from contextlib import contextmanager
 
 import pytest
 import rclpy
@@ -29,21 +30,24 @@ RATE_HZ = 50.0
 """The stand-in plant's measurement rate: the loop's 1/T (T = 0.02 s, the thesis' sampling time)."""
 
 
-@pytest.fixture
-def plant(domain: int) -> Iterator[Node]:
-    """A stand-in plant_node publishing a measurement at 50 Hz and, latched, one failure record."""
+@contextmanager
+def stand_in_plant(domain: int, namespace: str = "", sign: float = 1.0) -> Iterator[Node]:
+    """A stand-in plant_node in ``namespace`` publishing a measurement at 50 Hz and, latched, one failure record.
+
+    The measurement's u counts 0, 1, 2 ... times ``sign``, so two stand-ins' messages tell apart.
+    """
     context = rclpy.Context()
     rclpy.init(context=context, domain_id=domain)
-    node = Node(topics.PLANT_NODE, context=context)
-    measurement = node.create_publisher(JointState, topics.MEASUREMENT.name, topics.MEASUREMENT.qos)
-    latched = node.create_publisher(DiagnosticArray, topics.FAILURE.name, topics.FAILURE.qos)
+    node = Node(topics.PLANT_NODE, namespace=namespace or None, context=context)
+    measurement = node.create_publisher(JointState, topics.MEASUREMENT.relative, topics.MEASUREMENT.qos)
+    latched = node.create_publisher(DiagnosticArray, topics.FAILURE.relative, topics.FAILURE.qos)
     latched.publish(diagnostic_array(0, "afti_fcs/failure", "right tail floating", {"surface": "right_tail"}))
     stop = threading.Event()
 
     def publish() -> None:
         k = 0
         while not stop.wait(1.0 / RATE_HZ):
-            measurement.publish(JointState(name=["u", "a_np"], position=[float(k), float("nan")]))
+            measurement.publish(JointState(name=["u", "a_np"], position=[sign * k, float("nan")]))
             k += 1
 
     thread = threading.Thread(target=publish, daemon=True)
@@ -55,6 +59,20 @@ def plant(domain: int) -> Iterator[Node]:
         thread.join()
         node.destroy_node()
         context.try_shutdown()
+
+
+@pytest.fixture
+def plant(domain: int) -> Iterator[Node]:
+    """The stand-in plant in the root namespace."""
+    with stand_in_plant(domain) as node:
+        yield node
+
+
+@pytest.fixture
+def two_aircraft(domain: int) -> Iterator[None]:
+    """Stand-in plants at the root (u counting up) and in /jet2 (u counting down), on one domain."""
+    with stand_in_plant(domain), stand_in_plant(domain, "/jet2", sign=-1.0):
+        yield
 
 
 def test_topics_lists_each_topic_with_its_type_publisher_and_rate(plant, capsys):
@@ -76,6 +94,14 @@ def test_the_table_has_a_row_per_topic(plant, capsys):
     assert lines[0].split() == ["topic", "type", "rate", "Hz", "subs", "publishers"]
     (row,) = [line for line in lines if line.startswith(topics.MEASUREMENT.name + " ")]
     assert row.split()[1] == topics.MEASUREMENT.type_name and row.split()[-1] == "/plant_node"
+
+
+def test_topics_of_a_namespace_are_that_aircraft_s_only(two_aircraft, capsys):
+    assert main(["topics", "--json", "--window", "1", "--namespace", "/jet2"]) == 0
+    rows = {r["name"]: r for r in json.loads(capsys.readouterr().out)}
+    assert set(rows) >= {"/jet2/afti/measurement", "/jet2/afti/failure"}
+    assert all(name.startswith("/jet2/") for name in rows), sorted(rows)  # not the root's, nor /rosout
+    assert rows["/jet2/afti/measurement"]["publishers"] == ["/jet2/plant_node"]
 
 
 def test_echo_prints_yaml_documents_with_the_values_sent(plant, capsys):
@@ -119,17 +145,36 @@ def test_bad_arguments_are_refused_before_joining_the_graph(argv, capsys):
     assert "Traceback" not in capsys.readouterr().err
 
 
+@pytest.mark.parametrize(
+    ("argv", "why"),
+    [(["topics", "--namespace", "jet2"], "it must lead with a '/'"),
+     (["live", "--namespace", "/jet2/"], "must not end with a '/'"),
+     (["play", "run.mcap", "--namespace", "/2jet"], "starts with a number")],
+    ids=["relative", "trailing-slash", "digit"],
+)  # fmt: skip
+def test_a_bad_namespace_is_one_line_saying_why(argv, why, capsys):
+    with pytest.raises(SystemExit) as exit_info:
+        main(argv)
+    assert exit_info.value.code == 2
+    (line,) = [ln for ln in capsys.readouterr().err.splitlines() if "error:" in ln]
+    assert f"argument --namespace: '{argv[-1]}' is not a ROS namespace" in line and why in line, line
+
+
 def _foxglove_client(url: str):
     from websockets.sync.client import connect
 
     return connect(url, subprotocols=["foxglove.sdk.v1", "foxglove.websocket.v1"], open_timeout=10)
 
 
-def test_live_serves_the_measurement_to_a_foxglove_client(plant, ros_env):
-    """``afti-fcs live``: a WebSocket client sees the channel advertised and decodes the CDR it is sent."""
+def _live_measurements(ros_env: dict[str, str], *args: str) -> tuple[list[JointState], str]:
+    """Run ``afti-fcs live --port 0 ARGS`` and read three /afti/measurement messages as a Foxglove client does.
+
+    The client must see the channel advertised with its ros2msg schema; returns the decoded messages and
+    the command's stdout once SIGINT stopped it.
+    """
     from rclpy.serialization import deserialize_message
 
-    argv = [sys.executable, "-m", "afti_fcs.cli", "live", "--port", "0", "--duration", "60"]
+    argv = [sys.executable, "-m", "afti_fcs.cli", "live", "--port", "0", "--duration", "60", *args]
     proc = subprocess.Popen(argv, env=ros_env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         first = proc.stdout.readline()
@@ -155,14 +200,29 @@ def test_live_serves_the_measurement_to_a_foxglove_client(plant, ros_env):
                     (subscription,) = struct.unpack_from("<I", frame, 1)
                     assert subscription == 7
                     decoded.append(deserialize_message(frame[13:], JointState))
-        assert all(list(m.name) == ["u", "a_np"] for m in decoded)
-        u = [m.position[0] for m in decoded]
-        assert u == sorted(u) and len(set(u)) == 3
     finally:
         proc.send_signal(signal.SIGINT)
         out, err = proc.communicate(timeout=30)
     assert proc.returncode == 0, err
     assert re.search(r"relayed \d+ messages on \d+ topics", out), out
+    return decoded, first + out
+
+
+def test_live_serves_the_measurement_to_a_foxglove_client(plant, ros_env):
+    """``afti-fcs live``: a WebSocket client sees the channel advertised and decodes the CDR it is sent."""
+    decoded, _out = _live_measurements(ros_env)
+    assert all(list(m.name) == ["u", "a_np"] for m in decoded)
+    u = [m.position[0] for m in decoded]
+    assert u == sorted(u) and len(set(u)) == 3
+
+
+def test_live_in_a_namespace_serves_that_aircraft_under_the_graph_s_names(two_aircraft, ros_env):
+    """``--namespace /jet2``: /jet2/afti/measurement (u counting down) on the layout's /afti/measurement channel."""
+    decoded, out = _live_measurements(ros_env, "--namespace", "/jet2")
+    u = [m.position[0] for m in decoded]
+    assert u == sorted(u, reverse=True) and len(set(u)) == 3 and max(u) <= 0.0, u  # jet2's, not the root's
+    assert "serving" in out and " of /jet2 on ws://" in out
+    assert "relaying /jet2/afti/measurement as /afti/measurement" in out
 
 
 def test_the_shipped_foxglove_layout_is_current_and_plots_topics_that_exist():

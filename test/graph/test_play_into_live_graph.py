@@ -92,3 +92,25 @@ def test_loop_plays_again_until_interrupted(ros_env, recording, make_probe):
     assert proc.returncode == 130 and err.strip().startswith("afti-fcs: interrupted (played "), err
     stamps = _stamps_s(probe)[: 3 * 21]
     assert stamps == [round(0.02 * k, 6) for k in range(21)] * 3  # each pass the whole recording, in order
+
+
+@pytest.mark.graph
+def test_play_into_a_namespace_reaches_the_graph_there_and_refuses_its_live_loop(ros_env, recording, make_probe):
+    """``--namespace /jet2``: the recording's /afti/state reaches /jet2's readers (not the root's), and /jet2's
+    live controller stops it; at the root that controller is another aircraft's, so play goes ahead."""
+    make_probe(topics.CONTROLLER_NODE, subscribe=[topics.MEASUREMENT], namespace="/jet2")
+    jet2 = make_probe("test_listener", subscribe=[topics.STATE], namespace="/jet2")
+    root = make_probe("test_listener", subscribe=[topics.STATE])
+    refused = _play(ros_env, str(recording), "--rate", "20", "--namespace", "/jet2")
+    assert refused.returncode == 2, refused.stderr
+    (line,) = refused.stderr.strip().splitlines()
+    assert f"/jet2{topics.MEASUREMENT.name} is read by {topics.CONTROLLER_NODE}" in line, line
+    played = _play(ros_env, str(recording), "--rate", "4", "--topics", topics.STATE.name, "--namespace", "/jet2",
+                   "--wait-for-subscribers", "1")  # fmt: skip
+    assert played.returncode == 0, played.stderr
+    assert "played 21 messages on 1 topics into /jet2" in played.stdout
+    wait_for(lambda: jet2.count(topics.STATE) >= 21, 10.0, lambda: "the 21 states in /jet2")
+    assert _stamps_s(jet2) == [round(0.02 * k, 6) for k in range(21)]
+    assert root.count(topics.STATE) == 0  # another aircraft's topic: nothing reached it
+    at_root = _play(ros_env, str(recording), "--rate", "20")
+    assert at_root.returncode == 0, at_root.stderr

@@ -118,13 +118,17 @@ class Probe:
 
     It keeps what it hears on each topic it subscribes to, in arrival order, and
     publishes or calls services through :attr:`node`. Close it when done (the
-    ``make_probe`` fixture does).
+    ``make_probe`` fixture does). ``namespace`` (``/jet2``) puts it in a
+    namespaced graph: it reads and writes the topics there, as that graph's nodes do.
     """
 
-    def __init__(self, domain_id: int, name: str = "test_probe", *, subscribe: Iterable[topics.Topic] = ()) -> None:
+    def __init__(
+        self, domain_id: int, name: str = "test_probe", *, subscribe: Iterable[topics.Topic] = (), namespace: str = ""
+    ) -> None:
         self.context = rclpy.Context()
         rclpy.init(context=self.context, domain_id=domain_id)
-        self.node = Node(name, context=self.context)
+        self.node = Node(name, namespace=namespace or None, context=self.context)
+        self.namespace = namespace
         self._lock = threading.Lock()
         self._messages: dict[str, list] = defaultdict(list)
         self._closed = False
@@ -149,11 +153,14 @@ class Probe:
             with self._lock:
                 self._messages[topic.name].append(msg)
 
-        return self.node.create_subscription(message_class(topic.type_name), topic.name, store, topic.qos)
+        where = topics.in_namespace(topic.name, self.namespace)
+        return self.node.create_subscription(message_class(topic.type_name), where, store, topic.qos)
 
     def publisher(self, topic: topics.Topic):
         """A publisher of ``topic`` with its message type and QoS."""
-        return self.node.create_publisher(message_class(topic.type_name), topic.name, topic.qos)
+        return self.node.create_publisher(
+            message_class(topic.type_name), topics.in_namespace(topic.name, self.namespace), topic.qos
+        )
 
     def got(self, topic: topics.Topic) -> list:
         """The messages heard on ``topic`` so far, in arrival order."""
