@@ -13,6 +13,15 @@ once a publisher appears, with QoS adapted to the publishers' offered QoS as
 rosbag2 does. On SIGINT/SIGTERM the pending messages are drained and the file
 is finished (summary, ``rosbag2`` and ``afti_fcs`` metadata records).
 
+Who sent it: a message on an afti topic from a publisher that is not one of
+the topic's producers (:func:`~afti_fcs.wire.topics.recorded_producers`: as the
+nodes judge their inputs, with afti_fcs/wire/sender_check.py) is recorded under
+``/afti/refused/...`` instead (``/afti/refused/actuator_command``), and its
+first message makes a warning line. So a rogue's commands or a fake failure
+never mix with what the loop flew, where ``plot``, ``compare`` and the run's
+metadata read it, and the evidence is kept. ``keep_intruders_apart`` false
+records everything under its topic, as rosbag2 does.
+
 Crash safety: the open chunk is written out ``flush_period_s`` after its first
 message in wall time or in simulated time, whichever comes first; the
 recorder's simulated clock is the latest stamp heard on /clock or
@@ -65,6 +74,7 @@ from afti_fcs.wire.lockstep import read_tick
 from afti_fcs.wire.messages import cdr_stamp_ns
 from afti_fcs.wire.parameters import declare
 from afti_fcs.wire.records import EventKind, FailureEvent, GainSet, Ready, RunEvent, RunMetadata
+from afti_fcs.wire.sender_check import Admission, Publisher, SenderCheck
 from afti_fcs.wire.sender_identified import SenderIdentifiedSubscription, TakenInfo, sender_identity_available
 from afti_fcs.wire.startup import console_script
 
@@ -111,6 +121,7 @@ class RecorderNode(Node):
         flush_s = param("flush_period_s")
         self._depth = param("history_depth")
         self._gather_s = param("gather_s")
+        self._apart = param("keep_intruders_apart")
         compression = param("compression")
         self.executor_name = param("executor")
         if self.executor_name == "events" and not sender_identity_available():
@@ -143,6 +154,7 @@ class RecorderNode(Node):
         self._writer.flush()  # a full disk here: RecordingWriteError, one line, exit 2 (run_node)
         self._subs: dict[str, SenderIdentifiedSubscription | Subscription] = {}
         self._types: dict[str, str] = {}
+        self._checks: dict[str, SenderCheck] = {}  # keep_intruders_apart: by recorded topic name
         for name in self._topics:
             if name in _KNOWN:
                 self._subscribe(name, _KNOWN[name].type_name, _deep(_KNOWN[name].qos, self._depth))
@@ -169,6 +181,10 @@ class RecorderNode(Node):
     def _subscribe(self, name: str, type_name: str, qos: QoSProfile) -> None:
         self._types[name] = type_name
         msg_type, topic = message_class(type_name), self._on_wire(name)
+        producers = topics.recorded_producers(_KNOWN[name]) if name in _KNOWN else None
+        if self._apart and producers is not None and sender_identity_available():
+            wire = self.resolve_topic_name(topic)
+            self._checks[name] = SenderCheck(wire, producers, self.get_namespace(), lambda: self._publishers_of(wire))
         if sender_identity_available():
             # Taken through rcl with the message info (afti_fcs/wire/sender_identified.py): both executors serve
             # it, where the Jazzy EventsExecutor fails on rclpy's raw subscription whose callback takes the info.
@@ -248,6 +264,7 @@ class RecorderNode(Node):
         return topics.offered_qos((i.qos_profile for i in offered), self._depth)
 
     def _on_timer(self) -> None:
+        self._retry_held()
         if self._pending:
             types = dict(self.get_topic_names_and_types())
             for name in list(self._pending):
@@ -263,7 +280,41 @@ class RecorderNode(Node):
             except RecordingWriteError:
                 self._stop_on_write_error()
 
+    def _publishers_of(self, topic: str) -> list[Publisher]:
+        return [
+            Publisher(info.node_name, info.node_namespace, bytes(info.endpoint_gid))
+            for info in self.get_publishers_info_by_topic(topic)
+        ]
+
     def _on_message(self, name: str, data: bytes, info: TakenInfo) -> None:
+        """Record a message taken on ``name``: under it, or apart if its sender is not the topic's producer."""
+        check = self._checks.get(name)
+        if check is None:
+            self._record(name, data, info)
+        else:
+            self._record_judged(name, check, check.admit((data, info), info.publisher_gid, time.monotonic()))
+
+    def _record_judged(self, name: str, check: SenderCheck, admission: Admission) -> None:
+        for intruder in admission.intruders:
+            self.get_logger().warning(
+                f"{intruder.describe()} is not the topic's producer: its messages go to {topics.refused_name(name)}"
+            )
+        for data, info in admission.accepted:
+            self._record(name, data, info)
+        for data, info in admission.refused + admission.unidentified:
+            self._record(topics.refused_name(name), data, info, type_of=name)
+
+    def _retry_held(self, *, give_up: bool = False) -> None:
+        """Judge again what is held for writers the graph did not name yet; ``give_up``: record it apart."""
+        now_s = time.monotonic()
+        for name, check in self._checks.items():
+            if check.waiting:
+                self._record_judged(name, check, check.retry(now_s))
+            if give_up and check.waiting:
+                self._record_judged(name, check, Admission(unidentified=check.give_up()))
+
+    def _record(self, name: str, data: bytes, info: TakenInfo, type_of: str | None = None) -> None:
+        """Write one message on ``name``; ``type_of``: the topic whose type and QoS it has (a refused one's)."""
         writer = self._writer
         if writer is None or writer.finished or writer.failed:
             return
@@ -271,11 +322,12 @@ class RecorderNode(Node):
         sent = info.source_timestamp or received
         if name in _SIM_CLOCK_TOPICS:
             self._sim_ns = cdr_stamp_ns(data)
+        source = type_of or name
         try:
             if not writer.has_topic(name):
-                offered = [i.qos_profile for i in self.get_publishers_info_by_topic(self._on_wire(name))]
-                fallback = [_KNOWN[name].qos] if name in _KNOWN else []
-                writer.add_topic(name, self._types[name], offered or fallback)
+                offered = [i.qos_profile for i in self.get_publishers_info_by_topic(self._on_wire(source))]
+                fallback = [_KNOWN[source].qos] if source in _KNOWN else []
+                writer.add_topic(name, self._types[source], offered or fallback)
             if name in _DECODED:
                 self._remember(name, data)
             writer.write(
@@ -363,6 +415,7 @@ class RecorderNode(Node):
         self._finishing = True
         if not writer.failed:
             self._take_waiting()
+            self._retry_held(give_up=True)  # a writer still unnamed: its messages apart, not lost
         try:
             writer.finish(self.run_metadata())
         except RecordingWriteError as exc:

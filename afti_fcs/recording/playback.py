@@ -172,7 +172,8 @@ def play(
     with stop_on_signals() as stop:
         context = rclpy.Context()
         rclpy.init(args=args, context=context, signal_handler_options=SignalHandlerOptions.NO)
-        node = Node("afti_player", context=context)
+        # in the graph's namespace: a recorder there takes the played topics as its own (topics.recorded_producers)
+        node = Node(topics.PLAYER_NODE, namespace=namespace or None, context=context)
         try:
             pubs = {}
             for name in sorted(chosen):

@@ -87,10 +87,16 @@ class Admission:
         Messages to hand on, in arrival order.
     intruders : list of Intruder
         Publishers refused for the first time (to report).
+    refused : list
+        Messages refused (a consumer drops them; the recorder keeps them apart), in arrival order.
+    unidentified : list
+        Messages held :data:`UNNAMED_WAIT_S` without the graph naming their writer, given up on.
     """
 
     accepted: list[Any] = field(default_factory=list)
     intruders: list[Intruder] = field(default_factory=list)
+    refused: list[Any] = field(default_factory=list)
+    unidentified: list[Any] = field(default_factory=list)
 
 
 UNNAMED_WAIT_S = 5.0
@@ -151,7 +157,7 @@ class SenderCheck:
             return Admission([message])
         if gid in self._refused:
             self.refused_messages += 1
-            return Admission()
+            return Admission(refused=[message])
         self._held.append((gid, message, now_s))
         return self.retry(now_s)
 
@@ -171,11 +177,19 @@ class SenderCheck:
                 out.accepted.append(message)  # a writer's messages stay in order: all of them were held
             elif gid in self._refused:
                 self.refused_messages += 1
+                out.refused.append(message)
             elif now_s - arrived_s < UNNAMED_WAIT_S:
                 self._held.append((gid, message, arrived_s))
             else:
                 self.unidentified_messages += 1
+                out.unidentified.append(message)
         return out
+
+    def give_up(self) -> list[Any]:
+        """The messages still held (their writers not named yet), counted unidentified: the consumer is stopping."""
+        held, self._held = [message for _gid, message, _t in self._held], []
+        self.unidentified_messages += len(held)
+        return held
 
     def _judge(self, gid: bytes, graph: list[Publisher]) -> Intruder | None:
         """Accept or refuse ``gid`` if the graph names it; the new intruder, if it is one."""

@@ -382,6 +382,38 @@ def producers(topic: Topic) -> tuple[str, ...]:
     return (topic.publisher,)
 
 
+PLAYER_NODE = "afti_player"
+"""The node of ``afti-fcs play``: a recording of a playback keeps the played topics (see :func:`recorded_producers`)."""
+
+REFUSED_PREFIX = "/afti/refused"
+"""Where the recorder keeps what it refused: /afti/actuator_command from a rogue -> /afti/refused/actuator_command."""
+
+
+def refused_name(name: str) -> str:
+    """The recording's topic for messages on ``name`` (``/afti/...``) that did not come from its producers."""
+    return REFUSED_PREFIX + name.removeprefix("/afti")
+
+
+def recorded_producers(topic: Topic) -> tuple[str, ...] | None:
+    """The nodes whose messages on ``topic`` the recorder records under it; None: anyone's.
+
+    The consumers' producers (:func:`producers`), with the hot standby beside the
+    controller on everything the controller publishes (it publishes it all once
+    it took over), every node of the package on the events, and the player
+    on every topic: a recording of ``afti-fcs play`` keeps the played topics.
+    /diagnostics (any ROS node may report there) and the pilot's stick take
+    anyone's.
+    """
+    if topic is DIAGNOSTICS or topic is STICK:
+        return None
+    if topic is EVENTS:
+        return (*NODES, CONTROLLER_STANDBY, PLAYER_NODE)
+    named = producers(topic)
+    if CONTROLLER_NODE in named and CONTROLLER_STANDBY not in named:
+        named = (*named, CONTROLLER_STANDBY)
+    return (*named, PLAYER_NODE)
+
+
 def offered_qos(offered: Iterable[QoSProfile], depth: int) -> QoSProfile | None:
     """A reader's QoS for what a topic's publishers offer; None if it has none.
 

@@ -16,12 +16,14 @@ import pytest
 from diagnostic_msgs.msg import DiagnosticStatus
 from sensor_msgs.msg import JointState
 from support.loops import relative_error
-from support.process import COLLECTOR, PARAMS, Probe, fly
+from support.process import COLLECTOR, CONTROL_NODES, PARAMS, Probe, fly
 
 from afti_fcs.core.cases import load_case
 from afti_fcs.core.runs import default_duration_s, simulate_case
 from afti_fcs.core.simulation import SimulationOptions
 from afti_fcs.core.units import SURFACE_NAMES, states_from_si
+from afti_fcs.recording.reader import open_recording
+from afti_fcs.recording.runs import load_run
 from afti_fcs.wire import topics
 from afti_fcs.wire.messages import joint_state, stamp_ns
 from afti_fcs.wire.records import FailureEvent, FailureStatus, Ready
@@ -55,13 +57,15 @@ def test_the_loop_refuses_a_rogue_publisher_and_reports_it_once(domain, tmp_path
     try:
         # The plant waits for the rogue too (its measurement reader matched): a 15 s lockstep run takes under
         # a second of wall time, less than discovery may take on a busy machine.
-        waits = f"[controller_node, command_node, failure_injector_node, {COLLECTOR}, {ROGUE}]"
+        waits = f"[controller_node, command_node, failure_injector_node, recorder_node, {COLLECTOR}, {ROGUE}]"
         overrides = {
             "plant_node": {"limits": "false", "wait_for_nodes": waits},
+            "recorder_node": {"output_path": str(tmp_path / "rogue.mcap")},
             "controller_node": {"detection_delay_s": "0.1"},
             "failure_injector_node": {"failure_time_s": "2.0"},
         }
-        run = fly(PARAMS / "cases" / "0.9M_g_command_healthy.yaml", domain, tmp_path, overrides=overrides)
+        run = fly(PARAMS / "cases" / "0.9M_g_command_healthy.yaml", domain, tmp_path, overrides=overrides,
+                  nodes=(*CONTROL_NODES, topics.RECORDER_NODE))  # fmt: skip
     finally:
         rogue.close()
     run.assert_clean()
@@ -98,3 +102,12 @@ def test_the_loop_refuses_a_rogue_publisher_and_reports_it_once(domain, tmp_path
     # The failure the loop flew is the real one, reconfigured for 0.1 s after it.
     failures = {e.detail("failure_type") for e in run.collector.events() if e.kind in ("failure", "failure_applied")}
     assert failures == {"right_tail_floating"}
+    # The recording holds what the loop flew: the controller's commands under /afti/actuator_command (the
+    # batch run's, sample by sample), the real failure; the rogue's tails-up commands and fake failure apart.
+    recording = open_recording(tmp_path / "rogue.mcap")
+    ros = load_run(tmp_path / "rogue.mcap", label="with a rogue")
+    assert relative_error(ros.result.command[:-1], batch.command[:-1]) < 1e-9
+    assert ros.failure is not None and ros.failure.failure_type == "right_tail_floating"
+    rogue_commands = [np.array(m.position) for _r, m in recording.decoded("/afti/refused/actuator_command")]
+    assert len(rogue_commands) >= len(batch.t_s) - 1 and all(np.array_equal(c, TAILS_UP) for c in rogue_commands)
+    assert {FailureEvent.from_msg(m).failure_type for _r, m in recording.decoded("/afti/refused/failure")} == {FAKE}

@@ -37,7 +37,7 @@ from afti_fcs.recording.runs import load_run
 from afti_fcs.wire import topics
 from afti_fcs.wire.lockstep import TICK_NAMES, tick_position
 from afti_fcs.wire.messages import MEASUREMENT_NAMES, TIMING_NAMES, cdr_stamp_ns, header, joint_state, stamp_ns
-from afti_fcs.wire.records import EventKind, GainSet, RunEvent
+from afti_fcs.wire.records import EventKind, FailureEvent, GainSet, RunEvent
 from afti_fcs.wire.sender_identified import SenderIdentifiedSubscription
 
 pytestmark = pytest.mark.graph
@@ -54,6 +54,22 @@ GAINS = GainSet(
 def _start_recorder(env: dict[str, str], tmp_path, path, **params: str):
     params = {"output_path": str(path), **params}
     return start_node("recorder_node", env, tmp_path / f"recorder_{path.stem}.log", params=params)
+
+
+def _stand_ins(make_probe, published) -> tuple[dict, list]:
+    """Publishers of ``published`` by name, each from a probe named as its topic's producer, and the probes.
+
+    A stand-in plant (and controller, for the controller's topics): the recorder keeps anyone else's
+    messages apart (keep_intruders_apart).
+    """
+    probes: dict[str, object] = {}
+    pubs = {}
+    for topic in published:
+        producer = topics.recorded_producers(topic)[0]
+        if producer not in probes:
+            probes[producer] = make_probe(producer)
+        pubs[topic.name] = probes[producer].publisher(topic)
+    return pubs, list(probes.values())
 
 
 def _sample(pubs: dict, k: int) -> None:
@@ -87,8 +103,7 @@ def test_recorder_keeps_every_message_and_finishes_on_signal(
     rec = _start_recorder(ros_env, tmp_path, path, flight_condition="0.9M", maneuver="g_command", mode="lockstep",
                           executor=executor)  # fmt: skip
     processes.append(rec)
-    probe = make_probe("test_publisher")
-    pubs = {t.name: probe.publisher(t) for t in PUBLISHED + (topics.GAINS, topics.RUN_START)}
+    pubs, _probes = _stand_ins(make_probe, PUBLISHED + (topics.GAINS, topics.RUN_START))
     pubs[topics.GAINS.name].publish(GAINS.to_msg())
     pubs[topics.RUN_START.name].publish(header(0))
     wait_for(lambda: matched(*pubs.values()), 20.0, "the recorder to subscribe", process=rec)
@@ -97,7 +112,7 @@ def test_recorder_keeps_every_message_and_finishes_on_signal(
         if k % 40 == 39:  # paced like a lockstep loop: never 50 (the writers' depth) samples ahead
             _acked(pubs)
     for kind, t in ((EventKind.FAILURE_APPLIED, 5.0), (EventKind.RECONFIGURED, 5.1)):
-        pubs[topics.EVENTS.name].publish(RunEvent(kind, "test_publisher", t, int(t * 1e9)).to_msg())
+        pubs[topics.EVENTS.name].publish(RunEvent(kind, topics.PLANT_NODE, t, int(t * 1e9)).to_msg())
     _acked(pubs)
     rc, err = _stop(rec, sig)
     assert rc == 0, err
@@ -133,7 +148,7 @@ def test_each_message_keeps_its_times_and_sequence_number_either_way(tmp_path, d
     try:
         executor = SingleThreadedExecutor()
         rec = RecorderNode()
-        sender = Node("test_publisher")
+        sender = Node(topics.PLANT_NODE)
         pub = sender.create_publisher(JointState, topics.MEASUREMENT.name, topics.MEASUREMENT.qos)
         executor.add_node(rec)
         sub = rec._subs[topics.MEASUREMENT.name]  # noqa: SLF001
@@ -181,8 +196,7 @@ def test_sigkill_loses_less_than_one_percent_of_older_messages(
     path = tmp_path / "killed.mcap"
     rec = _start_recorder(ros_env, tmp_path, path, flush_period_s="0.25")
     processes.append(rec)
-    probe = make_probe("test_publisher")
-    pubs = {t.name: probe.publisher(t) for t in PUBLISHED}
+    pubs, _probes = _stand_ins(make_probe, PUBLISHED)
     wait_for(lambda: matched(*pubs.values()), 20.0, "the recorder to subscribe", process=rec)
     sent: list[float] = []  # publish instant of each measurement sample
     k = 0
@@ -210,8 +224,7 @@ def test_record_play_record_gives_the_same_messages(tmp_path, ros_env, make_prob
     first = tmp_path / "first.mcap"
     rec = _start_recorder(ros_env, tmp_path, first)
     processes.append(rec)
-    probe = make_probe("test_publisher")
-    pubs = {t.name: probe.publisher(t) for t in PUBLISHED}
+    pubs, probes = _stand_ins(make_probe, PUBLISHED)
     wait_for(lambda: matched(*pubs.values()), 20.0, "the recorder to subscribe", process=rec)
     for k in range(200):
         _sample(pubs, k)
@@ -219,7 +232,8 @@ def test_record_play_record_gives_the_same_messages(tmp_path, ros_env, make_prob
             _acked(pubs)
     _acked(pubs)
     _stop(rec, signal.SIGINT)
-    probe.close()  # nothing of the first recording's publishers may reach the second recorder
+    for probe in probes:  # nothing of the first recording's publishers may reach the second recorder
+        probe.close()
     second = tmp_path / "second.mcap"
     rec = _start_recorder(ros_env, tmp_path, second, topics=json.dumps([t.name for t in PUBLISHED[:3]]))
     processes.append(rec)
@@ -234,6 +248,54 @@ def test_record_play_record_gives_the_same_messages(tmp_path, ros_env, make_prob
     a, b = open_recording(first), open_recording(second)
     for topic in (t.name for t in PUBLISHED[:3]):
         assert [m.data for m in a.on(topic)] == [m.data for m in b.on(topic)], topic
+
+
+@pytest.mark.parametrize("apart", [True, False], ids=["kept_apart", "as_rosbag2"])
+def test_a_rogue_s_messages_are_kept_apart_from_the_loop_s(tmp_path, ros_env, make_probe, processes, apart):
+    """A rogue beside the plant and the injector: its measurements and fake failure go to /afti/refused/...
+
+    The loop's topics then hold what the loop sent, and the run's metadata names the real failure; with
+    keep_intruders_apart false, everything is under its topic, as rosbag2 records.
+    """
+    path = tmp_path / "rogue.mcap"
+    rec = _start_recorder(ros_env, tmp_path, path, keep_intruders_apart=str(apart).lower())
+    processes.append(rec)
+    pubs, _probes = _stand_ins(make_probe, (topics.MEASUREMENT, topics.FAILURE))  # plant, injector
+    rogue = make_probe("rogue_node")
+    fake = {t.name: rogue.publisher(t) for t in (topics.MEASUREMENT, topics.FAILURE)}
+    pubs[topics.FAILURE.name].publish(FailureEvent("right_tail_floating", 2.0, "scheduled").to_msg(2_000_000_000))
+    wait_for(lambda: matched(*pubs.values(), *fake.values()), 20.0, "the recorder to subscribe", process=rec)
+    fake[topics.FAILURE.name].publish(FailureEvent("left_tail_floating", 0.0, "scheduled").to_msg(0))
+    for k in range(50):
+        pubs[topics.MEASUREMENT.name].publish(joint_state(k * 20_000_000, MEASUREMENT_NAMES, [0.001 * k] * 14))
+        fake[topics.MEASUREMENT.name].publish(joint_state(k * 20_000_000, MEASUREMENT_NAMES, [-1.0] * 14))
+    _acked(pubs)
+    _acked(fake)
+    rc, out = _stop(rec, signal.SIGINT)
+    assert rc == 0, out
+    recording = open_recording(path)
+    counts = recording.counts()
+
+    def u(topic: str) -> list[float]:
+        return [msg.position[0] for _m, msg in recording.decoded(topic)]
+
+    def failures(topic: str) -> list[str]:
+        return [FailureEvent.from_msg(msg).failure_type for _m, msg in recording.decoded(topic)]
+
+    meta = recording.metadata["afti_fcs"]
+    if apart:
+        assert sorted(u(topics.MEASUREMENT.name)) == [0.001 * k for k in range(50)]
+        assert u("/afti/refused/measurement") == [-1.0] * 50
+        assert failures(topics.FAILURE.name) == ["right_tail_floating"]
+        assert failures("/afti/refused/failure") == ["left_tail_floating"]
+        assert meta["failure.failure_type"] == "right_tail_floating"
+        assert re.search(r"/rogue_node \(writer [0-9a-f]{32}\) on /afti/measurement is not the topic's producer: "
+                         r"its messages go to /afti/refused/measurement", out), out  # fmt: skip
+    else:
+        assert counts[topics.MEASUREMENT.name] == 100 and sorted(failures(topics.FAILURE.name)) == [
+            "left_tail_floating", "right_tail_floating"
+        ]  # fmt: skip
+        assert not any(name.startswith(topics.REFUSED_PREFIX) for name in counts)
 
 
 def _caught_up(proc, path, *, quiet_s: float = 0.05, timeout_s: float = 5.0) -> None:
@@ -338,8 +400,7 @@ def test_stopped_run_is_recorded_as_incomplete(tmp_path, capsys, ros_env, make_p
     path = tmp_path / "stopped.mcap"
     rec = _start_recorder(ros_env, tmp_path, path, mode="lockstep")
     processes.append(rec)
-    probe = make_probe("test_publisher")
-    pubs = {t.name: probe.publisher(t) for t in (topics.MEASUREMENT, topics.TICK, topics.RUN_START)}
+    pubs, _probes = _stand_ins(make_probe, (topics.MEASUREMENT, topics.TICK, topics.RUN_START))
     pubs[topics.RUN_START.name].publish(header(0))
     wait_for(lambda: matched(*pubs.values()), 20.0, "the recorder to subscribe", process=rec)
     for k in range(47):
@@ -401,8 +462,7 @@ def test_disk_full_is_one_line_a_finished_file_and_a_nonzero_exit(tmp_path, ros_
     argv = ["unshare", "--user", "--map-root-user", "--mount", "sh", "-c", _ON_SMALL_DISK, "sh", str(disk), str(copy)]
     rec = NodeProcess([*argv, *node], env=ros_env, log=tmp_path / "recorder_small_disk.log")
     processes.append(rec)
-    probe = make_probe("test_publisher")
-    pubs = {t.name: probe.publisher(t) for t in PUBLISHED}
+    pubs, _probes = _stand_ins(make_probe, PUBLISHED)
     wait_for(lambda: matched(*pubs.values()), 20.0, "the recorder to subscribe", process=rec)
     k = 0
     while rec.poll() is None and k < 5000:  # ~1.2 kB a sample, 200 a second: the disk is full after ~150

@@ -38,8 +38,9 @@ def test_another_publisher_is_refused_and_reported_on_its_first_message_only():
     (intruder,) = first.intruders
     assert intruder.node == "/rogue_node" and intruder.gid == ROGUE.gid and intruder.topic == "/afti/actuator_command"
     assert "rogue_node" in intruder.describe() and ROGUE.gid.hex() in intruder.describe()
+    assert first.refused == ["rogue 0"]  # handed back apart: a recorder keeps it off the loop's topic
     again = check.admit("rogue 1", ROGUE.gid, 0.0)
-    assert again.accepted == [] and again.intruders == []
+    assert again.accepted == [] and again.intruders == [] and again.refused == ["rogue 1"]
     assert check.admit("command", CONTROLLER.gid, 0.0).accepted == ["command"]
     assert check.refused_messages == 2 and len(check.intruders) == 1
 
@@ -71,11 +72,22 @@ def test_a_held_writer_named_a_rogue_is_refused_and_an_unnamed_one_dropped_after
     graph[1] = Publisher("rogue_node", "/", UNNAMED.gid)
     admission = check.retry(0.01)
     assert admission.accepted == [] and [i.node for i in admission.intruders] == ["/rogue_node"]
+    assert admission.refused == ["held"]
     absent = _check([CONTROLLER])
     absent.admit("ghost", ROGUE.gid, 0.0)
     assert absent.retry(UNNAMED_WAIT_S - 0.01).accepted == [] and absent.waiting
-    assert absent.retry(UNNAMED_WAIT_S + 0.01).accepted == [] and not absent.waiting
+    gone = absent.retry(UNNAMED_WAIT_S + 0.01)
+    assert gone.accepted == [] and gone.unidentified == ["ghost"] and not absent.waiting
     assert absent.unidentified_messages == 1 and absent.intruders == []
+
+
+def test_giving_up_hands_back_what_is_held_in_order():
+    """A recorder that stops while a writer is still unnamed keeps its messages (apart) rather than losing them."""
+    check = _check([UNNAMED])
+    check.admit("a", UNNAMED.gid, 0.0)
+    check.admit("b", UNNAMED.gid, 0.001)
+    assert check.give_up() == ["a", "b"] and not check.waiting and check.unidentified_messages == 2
+    assert check.give_up() == []
 
 
 def test_any_of_several_producers_is_accepted():
