@@ -38,7 +38,7 @@ from afti_fcs.wire.parameters import NodeParameters, declare
 from afti_fcs.wire.records import EventKind, RunEvent
 from afti_fcs.wire.records import value_text as _text
 from afti_fcs.wire.scheduling import set_realtime_priority
-from afti_fcs.wire.sender_check import UNNAMED_WAIT_S, Admission, Intruder, Publisher, SenderCheck
+from afti_fcs.wire.sender_check import UNNAMED_WAIT_S, Admission, Intruder, SenderCheck, graph_publishers
 from afti_fcs.wire.sender_identified import SenderIdentifiedSubscription, sender_identity_available
 
 HELD_RETRY_S = 0.002
@@ -168,7 +168,7 @@ class AftiNode(Node):
 
         sub = SenderIdentifiedSubscription(self, msg_type, topic.relative, on_message, qos, raw=raw)
         namespace = self.get_namespace()
-        check = SenderCheck(sub.topic_name, producers, namespace, lambda: self._publishers_of(sub.topic_name))
+        check = SenderCheck(sub.topic_name, producers, namespace, lambda: graph_publishers(self, sub.topic_name))
         self.sender_checks.append((check, callback))
         return sub
 
@@ -195,12 +195,6 @@ class AftiNode(Node):
         if not any(check.waiting for check, _ in self.sender_checks) and self._held_timer is not None:
             self.destroy_timer(self._held_timer)
             self._held_timer = None
-
-    def _publishers_of(self, topic: str) -> list[Publisher]:
-        return [
-            Publisher(info.node_name, info.node_namespace, bytes(info.endpoint_gid))
-            for info in self.get_publishers_info_by_topic(topic)
-        ]
 
     def report_intruder(self, intruder: Intruder) -> None:
         """An ``intruder`` event, an ERROR log line and one ERROR /diagnostics status naming it."""

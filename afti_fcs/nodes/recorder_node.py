@@ -17,7 +17,9 @@ Who sent it: a message on an afti topic from a publisher that is not one of
 the topic's producers (:func:`~afti_fcs.wire.topics.recorded_producers`: as the
 nodes judge their inputs, with afti_fcs/wire/sender_check.py) is recorded under
 ``/afti/refused/...`` instead (``/afti/refused/actuator_command``), and its
-first message makes a warning line. So a rogue's commands or a fake failure
+first message makes a warning line (``afti-fcs play`` is a producer of every
+topic, so a recording of a playback keeps its topics; not with
+``--into-live-graph``, whose messages the loop refuses). So a rogue's commands or a fake failure
 never mix with what the loop flew, where ``plot``, ``compare`` and the run's
 metadata read it, and the evidence is kept. ``keep_intruders_apart`` false
 records everything under its topic, as rosbag2 does.
@@ -28,7 +30,9 @@ recorder's simulated clock is the latest stamp heard on /clock or
 /afti/measurement (lockstep flies several times faster than real time, so a
 wall-clock period alone would hold several periods of flight). A SIGKILL loses
 the open chunk: less than ``flush_period_s`` of flight in either mode, plus
-what the middleware had delivered but the recorder had not yet taken.
+what the middleware had delivered but the recorder had not yet taken, and the
+messages held for a writer the graph has not named yet (at most 5 s of them;
+a clean stop records them apart).
 
 A full disk: one line on stderr saying what the file holds, the file finished in
 place as far as it got (:func:`afti_fcs.recording.repair.finish_in_place`), and
@@ -74,7 +78,7 @@ from afti_fcs.wire.lockstep import read_tick
 from afti_fcs.wire.messages import cdr_stamp_ns
 from afti_fcs.wire.parameters import declare
 from afti_fcs.wire.records import EventKind, FailureEvent, GainSet, Ready, RunEvent, RunMetadata
-from afti_fcs.wire.sender_check import Admission, Publisher, SenderCheck
+from afti_fcs.wire.sender_check import UNNAMED_WAIT_S, Admission, SenderCheck, graph_publishers
 from afti_fcs.wire.sender_identified import SenderIdentifiedSubscription, TakenInfo, sender_identity_available
 from afti_fcs.wire.startup import console_script
 
@@ -121,7 +125,12 @@ class RecorderNode(Node):
         flush_s = param("flush_period_s")
         self._depth = param("history_depth")
         self._gather_s = param("gather_s")
-        self._apart = param("keep_intruders_apart")
+        self._keep_apart = param("keep_intruders_apart")
+        if self._keep_apart and not sender_identity_available():
+            self.get_logger().warning(
+                "cannot identify the senders (no ctypes binding to librcl): keep_intruders_apart has no effect, "
+                "every message is recorded under its topic"
+            )
         compression = param("compression")
         self.executor_name = param("executor")
         if self.executor_name == "events" and not sender_identity_available():
@@ -181,17 +190,19 @@ class RecorderNode(Node):
     def _subscribe(self, name: str, type_name: str, qos: QoSProfile) -> None:
         self._types[name] = type_name
         msg_type, topic = message_class(type_name), self._on_wire(name)
-        producers = topics.recorded_producers(_KNOWN[name]) if name in _KNOWN else None
-        if self._apart and producers is not None and sender_identity_available():
-            wire = self.resolve_topic_name(topic)
-            self._checks[name] = SenderCheck(wire, producers, self.get_namespace(), lambda: self._publishers_of(wire))
         if sender_identity_available():
             # Taken through rcl with the message info (afti_fcs/wire/sender_identified.py): both executors serve
             # it, where the Jazzy EventsExecutor fails on rclpy's raw subscription whose callback takes the info.
-            self._subs[name] = SenderIdentifiedSubscription(
+            sub = self._subs[name] = SenderIdentifiedSubscription(
                 self, msg_type, topic, lambda taken, n=name: self._on_wake(n, taken), qos,
                 raw=True, info=True, batch=True,
             )  # fmt: skip
+            producers = topics.recorded_producers(_KNOWN[name]) if name in _KNOWN else None
+            if self._keep_apart and producers is not None:
+                wire = sub.topic_name
+                self._checks[name] = SenderCheck(
+                    wire, producers, self.get_namespace(), lambda: graph_publishers(self, wire)
+                )
             return
         # No middleware-event handlers (incompatible QoS/type warnings): each costs the SingleThreadedExecutor
         # Python work in every wait-set rebuild (a fifth of the recorder's CPU in lockstep, py-spy), and the
@@ -280,15 +291,12 @@ class RecorderNode(Node):
             except RecordingWriteError:
                 self._stop_on_write_error()
 
-    def _publishers_of(self, topic: str) -> list[Publisher]:
-        return [
-            Publisher(info.node_name, info.node_namespace, bytes(info.endpoint_gid))
-            for info in self.get_publishers_info_by_topic(topic)
-        ]
-
     def _on_message(self, name: str, data: bytes, info: TakenInfo) -> None:
         """Record a message taken on ``name``: under it, or apart if its sender is not the topic's producer."""
         check = self._checks.get(name)
+        writer = self._writer
+        if writer is None or writer.finished or writer.failed:
+            return  # finished, or the disk is full: nothing more is recorded (nor the graph asked about it)
         if check is None:
             self._record(name, data, info)
         else:
@@ -301,20 +309,28 @@ class RecorderNode(Node):
             )
         for data, info in admission.accepted:
             self._record(name, data, info)
+        if admission.unidentified:
+            self.get_logger().warning(
+                f"{len(admission.unidentified)} message(s) on {check.topic} from a publisher the graph did not name "
+                f"within {UNNAMED_WAIT_S} s: recorded under {topics.refused_name(name)}"
+            )
         for data, info in admission.refused + admission.unidentified:
-            self._record(topics.refused_name(name), data, info, type_of=name)
+            self._record(topics.refused_name(name), data, info, like_topic=name)
 
     def _retry_held(self, *, give_up: bool = False) -> None:
         """Judge again what is held for writers the graph did not name yet; ``give_up``: record it apart."""
         now_s = time.monotonic()
         for name, check in self._checks.items():
+            writer = self._writer
+            if writer is None or writer.finished or writer.failed:
+                return  # the disk filled up on the way: the node's context is shutting down
             if check.waiting:
                 self._record_judged(name, check, check.retry(now_s))
             if give_up and check.waiting:
                 self._record_judged(name, check, Admission(unidentified=check.give_up()))
 
-    def _record(self, name: str, data: bytes, info: TakenInfo, type_of: str | None = None) -> None:
-        """Write one message on ``name``; ``type_of``: the topic whose type and QoS it has (a refused one's)."""
+    def _record(self, name: str, data: bytes, info: TakenInfo, like_topic: str | None = None) -> None:
+        """Write one message on ``name``; ``like_topic``: the topic whose type and QoS it has (a refused one's)."""
         writer = self._writer
         if writer is None or writer.finished or writer.failed:
             return
@@ -322,7 +338,7 @@ class RecorderNode(Node):
         sent = info.source_timestamp or received
         if name in _SIM_CLOCK_TOPICS:
             self._sim_ns = cdr_stamp_ns(data)
-        source = type_of or name
+        source = like_topic or name
         try:
             if not writer.has_topic(name):
                 offered = [i.qos_profile for i in self.get_publishers_info_by_topic(self._on_wire(source))]

@@ -420,10 +420,12 @@ RECORDER = NodeParameters(
                       unit="s", low=0.0, high=0.1),
         ParameterSpec("compression", P.STRING, "none", "chunk compression", choices=("none", "zstd", "lz4")),
         ParameterSpec("keep_intruders_apart", P.BOOL, True,
-                      "a message on an afti topic from a publisher that is not the topic's producer (the nodes "
-                      "refuse it: afti_fcs/wire/sender_check.py; afti-fcs play counts as every topic's) is recorded "
-                      "under /afti/refused/... (/afti/refused/actuator_command), so the loop's topics hold what the "
-                      "loop flew; false: under its topic, as rosbag2 records. Needs the ctypes binding to librcl"),
+                      "a message on an afti topic (but /diagnostics and the stick) from a publisher that is not "
+                      "one of the topic's producers (afti_fcs.wire.topics.recorded_producers, judged as the nodes "
+                      "judge their inputs; afti-fcs play is a producer of every topic, but not with "
+                      "--into-live-graph) is recorded under /afti/refused/... (/afti/refused/actuator_command), so "
+                      "the loop's topics hold what the loop flew; false: under its topic, as rosbag2 records. Needs "
+                      "the ctypes binding to librcl"),
         EXECUTOR,
         _described(MODE, "", "lockstep or realtime ('': not said)"),
         _described(FLIGHT_CONDITION, "", "flight condition"),

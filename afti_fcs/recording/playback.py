@@ -172,8 +172,10 @@ def play(
     with stop_on_signals() as stop:
         context = rclpy.Context()
         rclpy.init(args=args, context=context, signal_handler_options=SignalHandlerOptions.NO)
-        # in the graph's namespace: a recorder there takes the played topics as its own (topics.recorded_producers)
-        node = Node(topics.PLAYER_NODE, namespace=namespace or None, context=context)
+        # In the graph's namespace: a recorder there takes the played topics as its own (topics.recorded_producers),
+        # unless they are played into a live loop, beside what the loop sends.
+        name = topics.FORCED_PLAYER_NODE if into_live_graph else topics.PLAYER_NODE
+        node = Node(name, namespace=namespace or None, context=context)
         try:
             pubs = {}
             for name in sorted(chosen):

@@ -49,6 +49,14 @@ class Publisher:
     gid: bytes
 
 
+def graph_publishers(node: Any, topic: str) -> list[Publisher]:
+    """``topic``'s publishers as ``node`` (an rclpy Node) sees the graph now."""
+    return [
+        Publisher(info.node_name, info.node_namespace, bytes(info.endpoint_gid))
+        for info in node.get_publishers_info_by_topic(topic)
+    ]
+
+
 @dataclass(frozen=True)
 class Intruder:
     """A publisher refused on a topic (reported once).
@@ -100,7 +108,7 @@ class Admission:
 
 
 UNNAMED_WAIT_S = 5.0
-"""How long a message from a writer the graph does not name yet is held (s) before it is dropped.
+"""How long a message from a writer the graph does not name yet is held (s) before it is given up on.
 
 A writer's data can arrive a few milliseconds before its participant's
 ``ros_discovery_info`` names its node (seen here on the first lockstep tick).
@@ -144,7 +152,7 @@ class SenderCheck:
         self._held: list[tuple[bytes, Any, float]] = []  # (gid, message, arrival s) of unnamed writers
         self.intruders: list[Intruder] = []
         self.refused_messages = 0
-        self.unidentified_messages = 0  # dropped after UNNAMED_WAIT_S
+        self.unidentified_messages = 0  # given up on after UNNAMED_WAIT_S (a consumer drops them)
 
     @property
     def waiting(self) -> bool:

@@ -385,6 +385,10 @@ def producers(topic: Topic) -> tuple[str, ...]:
 PLAYER_NODE = "afti_player"
 """The node of ``afti-fcs play``: a recording of a playback keeps the played topics (see :func:`recorded_producers`)."""
 
+FORCED_PLAYER_NODE = "afti_player_into_live_graph"
+"""The node of ``afti-fcs play --into-live-graph``: the loop's nodes refuse what it plays, and so does the
+recorder (under /afti/refused/...), so a recording of the live loop holds what the loop flew."""
+
 REFUSED_PREFIX = "/afti/refused"
 """Where the recorder keeps what it refused: /afti/actuator_command from a rogue -> /afti/refused/actuator_command."""
 

@@ -7,13 +7,15 @@ import subprocess
 import sys
 
 import pytest
-from support.process import wait_for
+from support.process import matched, start_node, wait_for
 
 from afti_fcs.core.cases import load_case
 from afti_fcs.core.runs import simulate_case
 from afti_fcs.core.simulation import SimulationOptions
 from afti_fcs.recording.batch import write_batch_mcap
+from afti_fcs.recording.reader import open_recording
 from afti_fcs.wire import topics
+from afti_fcs.wire.messages import MEASUREMENT_NAMES, joint_state
 from afti_fcs.wire.records import RunMetadata
 
 
@@ -114,3 +116,24 @@ def test_play_into_a_namespace_reaches_the_graph_there_and_refuses_its_live_loop
     assert root.count(topics.STATE) == 0  # another aircraft's topic: nothing reached it
     at_root = _play(ros_env, str(recording), "--rate", "20")
     assert at_root.returncode == 0, at_root.stderr
+
+
+@pytest.mark.graph
+def test_what_is_forced_into_a_live_loop_is_recorded_apart(tmp_path, ros_env, recording, make_probe, processes):
+    """``--into-live-graph`` beside a live plant: the recording's /afti/measurement keeps the plant's alone."""
+    path = tmp_path / "live.mcap"
+    rec = start_node("recorder_node", ros_env, tmp_path / "recorder.log",
+                     params={"output_path": str(path), "topics": f"[{topics.MEASUREMENT.name}]"})  # fmt: skip
+    processes.append(rec)
+    plant = make_probe(topics.PLANT_NODE).publisher(topics.MEASUREMENT)
+    make_probe(topics.CONTROLLER_NODE, subscribe=[topics.MEASUREMENT])  # the live loop that play would refuse
+    wait_for(lambda: matched(plant), 20.0, "the recorder to subscribe", process=rec)
+    for k in range(5):
+        plant.publish(joint_state(k * 20_000_000, MEASUREMENT_NAMES, [0.0] * 14))
+    forced = _play(ros_env, str(recording), "--rate", "20", "--topics", topics.MEASUREMENT.name, "--into-live-graph",
+                   "--wait-for-subscribers", "2")  # fmt: skip
+    assert forced.returncode == 0, forced.stderr
+    assert rec.stop(signal.SIGINT, timeout_s=20) == 0, rec.output()
+    counts = open_recording(path).counts()
+    assert counts[topics.MEASUREMENT.name] == 5  # the plant's
+    assert counts["/afti/refused/measurement"] == 21  # the batch recording's 21 samples, 0 ... 0.4 s

@@ -111,3 +111,6 @@ def test_the_loop_refuses_a_rogue_publisher_and_reports_it_once(domain, tmp_path
     rogue_commands = [np.array(m.position) for _r, m in recording.decoded("/afti/refused/actuator_command")]
     assert len(rogue_commands) >= len(batch.t_s) - 1 and all(np.array_equal(c, TAILS_UP) for c in rogue_commands)
     assert {FailureEvent.from_msg(m).failure_type for _r, m in recording.decoded("/afti/refused/failure")} == {FAKE}
+    refused = {name for name in recording.counts() if name.startswith(topics.REFUSED_PREFIX)}
+    assert refused == {"/afti/refused/actuator_command", "/afti/refused/failure", "/afti/refused/failure/status",
+                       "/afti/refused/ready"}  # the rogue's four, and nothing of the loop's own  # fmt: skip

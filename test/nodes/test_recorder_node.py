@@ -57,15 +57,15 @@ def _start_recorder(env: dict[str, str], tmp_path, path, **params: str):
 
 
 def _stand_ins(make_probe, published) -> tuple[dict, list]:
-    """Publishers of ``published`` by name, each from a probe named as its topic's producer, and the probes.
+    """Publishers of ``published`` by name, each from a probe named as its topic's publisher, and the probes.
 
-    A stand-in plant (and controller, for the controller's topics): the recorder keeps anyone else's
-    messages apart (keep_intruders_apart).
+    A stand-in plant (and controller, for the controller's topics; the plant sends the events): the recorder
+    keeps anyone else's messages apart (keep_intruders_apart).
     """
     probes: dict[str, object] = {}
     pubs = {}
     for topic in published:
-        producer = topics.recorded_producers(topic)[0]
+        producer = topics.PLANT_NODE if topic is topics.EVENTS else topic.publisher
         if producer not in probes:
             probes[producer] = make_probe(producer)
         pubs[topic.name] = probes[producer].publisher(topic)
@@ -177,6 +177,41 @@ def test_each_message_keeps_its_times_and_sequence_number_either_way(tmp_path, d
         assert before <= m.publish_time_ns < m.log_time_ns <= after
 
 
+def test_what_is_held_for_an_unnamed_writer_at_the_stop_is_recorded_apart_not_lost(tmp_path, domain, monkeypatch):
+    """The graph never names the writer (its publishers' list stays empty): the five held go apart, in order."""
+    monkeypatch.setattr(recorder_node, "graph_publishers", lambda _node, _topic: [])
+    path = tmp_path / "held.mcap"
+    args = ["--ros-args", "-p", f"recorder_node:output_path:={path}", "-p", "recorder_node:topics:=[/afti/measurement]"]
+    rclpy.init(args=args, domain_id=domain)  # the default context: the node's
+    try:
+        executor = SingleThreadedExecutor()
+        rec = RecorderNode()
+        sender = Node(topics.PLANT_NODE)
+        pub = sender.create_publisher(JointState, topics.MEASUREMENT.name, topics.MEASUREMENT.qos)
+        executor.add_node(rec)
+        check = rec._checks[topics.MEASUREMENT.name]  # noqa: SLF001
+        deadline = time.monotonic() + 20.0
+        while pub.get_subscription_count() < 1 and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.05)
+        for k in range(5):
+            pub.publish(joint_state(k * 20_000_000, MEASUREMENT_NAMES, [0.001 * k] * 14))
+        while len(check._held) < 5 and time.monotonic() < deadline:  # noqa: SLF001
+            executor.spin_once(timeout_sec=0.05)
+        assert len(check._held) == 5 and rec._writer.counts == {}  # noqa: SLF001 -- held, nothing written yet
+        rec.finish()
+        executor.shutdown()
+        for waitable in list(rec.waitables):
+            waitable.destroy()
+        sender.destroy_node()
+        rec.destroy_node()
+    finally:
+        rclpy.try_shutdown()
+    recording = open_recording(path)
+    assert topics.MEASUREMENT.name not in recording.counts()
+    held = recording.on("/afti/refused/measurement")
+    assert [cdr_stamp_ns(m.data) for m in held] == [k * 20_000_000 for k in range(5)]
+
+
 def test_without_the_rcl_binding_the_events_executor_is_one_line(tmp_path, domain, monkeypatch):
     """rclpy's raw subscription with message info fails on the Jazzy EventsExecutor: refuse it at start-up."""
     monkeypatch.setattr(recorder_node, "sender_identity_available", lambda: False)
@@ -284,7 +319,7 @@ def test_a_rogue_s_messages_are_kept_apart_from_the_loop_s(tmp_path, ros_env, ma
 
     meta = recording.metadata["afti_fcs"]
     if apart:
-        assert sorted(u(topics.MEASUREMENT.name)) == [0.001 * k for k in range(50)]
+        assert u(topics.MEASUREMENT.name) == [0.001 * k for k in range(50)]  # one writer's: in order
         assert u("/afti/refused/measurement") == [-1.0] * 50
         assert failures(topics.FAILURE.name) == ["right_tail_floating"]
         assert failures("/afti/refused/failure") == ["left_tail_floating"]
