@@ -12,6 +12,8 @@ import signal
 import subprocess
 import sys
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -137,13 +139,15 @@ def test_recorder_keeps_every_message_and_finishes_on_signal(
     assert run.event_time("reconfigured") == pytest.approx(5.1)
 
 
-@pytest.mark.parametrize("identified", [True, False], ids=["rcl_take", "rclpy_raw_fallback"])
-def test_each_message_keeps_its_times_and_sequence_number_either_way(tmp_path, domain, monkeypatch, identified):
-    """Taken through rcl (the default) or, without the ctypes binding, by rclpy's raw subscription: the same record."""
-    monkeypatch.setattr(recorder_node, "sender_identity_available", lambda: identified)
-    path = tmp_path / "r.mcap"
-    args = ["--ros-args", "-p", f"recorder_node:output_path:={path}", "-p", "recorder_node:topics:=[/afti/measurement]",
-            "-p", "recorder_node:executor:=single_threaded"]  # fmt: skip
+@contextmanager
+def _recorder_in_this_process(domain: int, path: Path, *params: str) -> Iterator[tuple]:
+    """A RecorderNode of /afti/measurement to ``path`` (``-p`` ``params`` too), a stand-in plant's publisher, matched.
+
+    Yields (executor, recorder, publisher); on leaving, the recorder finishes its file and everything is shut down.
+    """
+    args = ["--ros-args", "-p", f"recorder_node:output_path:={path}", "-p", "recorder_node:topics:=[/afti/measurement]"]
+    for param in params:
+        args += ["-p", f"recorder_node:{param}"]
     rclpy.init(args=args, domain_id=domain)  # the default context: the node's
     try:
         executor = SingleThreadedExecutor()
@@ -151,17 +155,10 @@ def test_each_message_keeps_its_times_and_sequence_number_either_way(tmp_path, d
         sender = Node(topics.PLANT_NODE)
         pub = sender.create_publisher(JointState, topics.MEASUREMENT.name, topics.MEASUREMENT.qos)
         executor.add_node(rec)
-        sub = rec._subs[topics.MEASUREMENT.name]  # noqa: SLF001
-        assert isinstance(sub, SenderIdentifiedSubscription) is identified
         deadline = time.monotonic() + 20.0
         while pub.get_subscription_count() < 1 and time.monotonic() < deadline:
             executor.spin_once(timeout_sec=0.05)
-        before = time.time_ns()
-        for k in range(5):
-            pub.publish(joint_state(k * 20_000_000, MEASUREMENT_NAMES, [0.001 * k] * 14))
-        while rec._writer.counts.get(topics.MEASUREMENT.name, 0) < 5 and time.monotonic() < deadline:  # noqa: SLF001
-            executor.spin_once(timeout_sec=0.05)
-        after = time.time_ns()
+        yield executor, rec, pub
         rec.finish()
         executor.shutdown()
         for waitable in list(rec.waitables):
@@ -170,6 +167,27 @@ def test_each_message_keeps_its_times_and_sequence_number_either_way(tmp_path, d
         rec.destroy_node()
     finally:
         rclpy.try_shutdown()
+
+
+def _spin_until(executor, done, timeout_s: float = 20.0) -> None:
+    deadline = time.monotonic() + timeout_s
+    while not done() and time.monotonic() < deadline:
+        executor.spin_once(timeout_sec=0.05)
+
+
+@pytest.mark.parametrize("identified", [True, False], ids=["rcl_take", "rclpy_raw_fallback"])
+def test_each_message_keeps_its_times_and_sequence_number_either_way(tmp_path, domain, monkeypatch, identified):
+    """Taken through rcl (the default) or, without the ctypes binding, by rclpy's raw subscription: the same record."""
+    monkeypatch.setattr(recorder_node, "sender_identity_available", lambda: identified)
+    path = tmp_path / "r.mcap"
+    with _recorder_in_this_process(domain, path, "executor:=single_threaded") as (executor, rec, pub):
+        sub = rec._subs[topics.MEASUREMENT.name]  # noqa: SLF001
+        assert isinstance(sub, SenderIdentifiedSubscription) is identified
+        before = time.time_ns()
+        for k in range(5):
+            pub.publish(joint_state(k * 20_000_000, MEASUREMENT_NAMES, [0.001 * k] * 14))
+        _spin_until(executor, lambda: rec._writer.counts.get(topics.MEASUREMENT.name, 0) >= 5)  # noqa: SLF001
+        after = time.time_ns()
     recorded = [m for m in open_recording(path).messages if m.topic == topics.MEASUREMENT.name]
     assert [m.sequence for m in recorded] == [1, 2, 3, 4, 5]
     assert [cdr_stamp_ns(m.data) for m in recorded] == [k * 20_000_000 for k in range(5)]
@@ -181,31 +199,12 @@ def test_what_is_held_for_an_unnamed_writer_at_the_stop_is_recorded_apart_not_lo
     """The graph never names the writer (its publishers' list stays empty): the five held go apart, in order."""
     monkeypatch.setattr(recorder_node, "graph_publishers", lambda _node, _topic: [])
     path = tmp_path / "held.mcap"
-    args = ["--ros-args", "-p", f"recorder_node:output_path:={path}", "-p", "recorder_node:topics:=[/afti/measurement]"]
-    rclpy.init(args=args, domain_id=domain)  # the default context: the node's
-    try:
-        executor = SingleThreadedExecutor()
-        rec = RecorderNode()
-        sender = Node(topics.PLANT_NODE)
-        pub = sender.create_publisher(JointState, topics.MEASUREMENT.name, topics.MEASUREMENT.qos)
-        executor.add_node(rec)
+    with _recorder_in_this_process(domain, path) as (executor, rec, pub):
         check = rec._checks[topics.MEASUREMENT.name]  # noqa: SLF001
-        deadline = time.monotonic() + 20.0
-        while pub.get_subscription_count() < 1 and time.monotonic() < deadline:
-            executor.spin_once(timeout_sec=0.05)
         for k in range(5):
             pub.publish(joint_state(k * 20_000_000, MEASUREMENT_NAMES, [0.001 * k] * 14))
-        while len(check._held) < 5 and time.monotonic() < deadline:  # noqa: SLF001
-            executor.spin_once(timeout_sec=0.05)
+        _spin_until(executor, lambda: len(check._held) >= 5)  # noqa: SLF001
         assert len(check._held) == 5 and rec._writer.counts == {}  # noqa: SLF001 -- held, nothing written yet
-        rec.finish()
-        executor.shutdown()
-        for waitable in list(rec.waitables):
-            waitable.destroy()
-        sender.destroy_node()
-        rec.destroy_node()
-    finally:
-        rclpy.try_shutdown()
     recording = open_recording(path)
     assert topics.MEASUREMENT.name not in recording.counts()
     held = recording.on("/afti/refused/measurement")
