@@ -56,3 +56,11 @@ def namespace(text: str) -> str:
         why = str(exc).splitlines()[0].removeprefix("Invalid namespace: ").rstrip(":")
         raise argparse.ArgumentTypeError(f"'{text}' is not a ROS namespace: {why}") from None
     return text
+
+
+def add_namespace_argument(parser: argparse.ArgumentParser, what: str) -> None:
+    """``--namespace NS`` (:func:`namespace`, default ``/``, the root) on ``parser``; ``what`` it does, for the help."""
+    parser.add_argument(
+        "--namespace", type=namespace, default="/", metavar="NS",
+        help=f"{what} (/jet2: a graph run with -r __ns:=/jet2; default /)",
+    )  # fmt: skip

@@ -10,7 +10,7 @@ import json
 import sys
 from pathlib import Path
 
-from afti_fcs.cli.arguments import namespace, number
+from afti_fcs.cli.arguments import add_namespace_argument, number
 from afti_fcs.core.errors import ConfigError
 
 _seconds = number(above=0.0, maximum=3600.0, noun="a number of seconds")
@@ -113,26 +113,14 @@ def add_parsers(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--window", type=_seconds, default=1.0, help="seconds to count messages over (default 1)")
     p.add_argument("--json", action="store_true", help="print JSON rows instead of the table")
-    p.add_argument(
-        "--namespace",
-        type=namespace,
-        default="/",
-        metavar="NS",
-        help="only the topics of the graph in this namespace (/jet2: -r __ns:=/jet2; default /: all)",
-    )
+    add_namespace_argument(p, "only the topics of the graph in this namespace, all at /")
     p.set_defaults(func=cmd_topics)
 
     p = sub.add_parser("live", help="serve the running graph to Foxglove (WebSocket on 127.0.0.1; layout in config)")
     p.add_argument("--port", type=_port, default=8765, help="WebSocket port (default 8765, Foxglove's; 0: a free one)")
     p.add_argument("--topics", nargs="+", help="only these topics (default: every afti topic and /clock)")
     p.add_argument("--duration", type=_seconds, help="stop after this many seconds (default: at Ctrl-C)")
-    p.add_argument(
-        "--namespace",
-        type=namespace,
-        default="/",
-        metavar="NS",
-        help="serve the graph in this namespace (/jet2: -r __ns:=/jet2; default / the root) under its own topic names",
-    )
+    add_namespace_argument(p, "serve the graph in this namespace, under its own topic names")
     p.set_defaults(func=cmd_live)
 
     p = sub.add_parser("echo", help="print a topic's messages as YAML (no ros2 CLI needed)")

@@ -16,7 +16,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from afti_fcs.cli.arguments import namespace, number
+from afti_fcs.cli.arguments import add_namespace_argument, number
 
 _positive = number(above=0.0)
 _non_negative = number(minimum=0.0)
@@ -114,13 +114,7 @@ def add_parsers(sub) -> None:
     p.add_argument("--wait-for-subscribers", type=int, default=0, metavar="N",
                    help="wait until every topic has N subscribers before starting (default 0)")  # fmt: skip
     p.add_argument("--wait-timeout", type=_positive, default=10.0, help="seconds to wait for subscribers/acks")
-    p.add_argument(
-        "--namespace",
-        type=namespace,
-        default="/",
-        metavar="NS",
-        help="play into the graph in this namespace (/jet2: -r __ns:=/jet2; default / the root)",
-    )
+    add_namespace_argument(p, "play into the graph in this namespace")
     p.add_argument("--into-live-graph", action="store_true",
                    help="publish the loop's inputs even where a live loop's node subscribes to them")  # fmt: skip
     p.set_defaults(func=cmd_play)

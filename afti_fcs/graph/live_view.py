@@ -242,7 +242,7 @@ def serve(
     try:
         with stop_on_signals() as stop, graph_session() as (node, spin_for):
             bridge = Bridge(node, context, names, namespace)
-            where = f" of {namespace}" if namespace not in ("", "/") else ""
+            where = "" if topics.is_root(namespace) else f" of {namespace}"
             log(f"serving {len(names)} topics{where} on ws://127.0.0.1:{server.port} (Foxglove: Open connection > "
                 f"Foxglove WebSocket; layout: config/{LAYOUT_FILE}); Ctrl-C stops")  # fmt: skip
             end = None if duration_s is None else time.monotonic() + duration_s

@@ -199,7 +199,7 @@ def play(
     if stop.is_set():
         # Raised here, after the clean-up, not wherever the signal happened to land.
         raise KeyboardInterrupt(f"played {played} of {len(messages)} messages")
-    where = f" into {namespace}" if namespace not in ("", "/") else ""
+    where = "" if topics.is_root(namespace) else f" into {namespace}"
     log(f"played {played} messages on {len(pubs)} topics{where} from {rec.path}")
     return played
 

@@ -346,13 +346,19 @@ def in_namespace(name: str, namespace: str) -> str:
     """Where the graph's topic ``name`` (``/afti/measurement``, ``/clock``) is when the graph runs in ``namespace``.
 
     As its nodes create it there (relative, /clock remapped into the namespace:
-    :data:`NAMESPACED_CLOCK_REMAP`): ``/jet2/afti/measurement``, ``/jet2/clock``.
-    A name that is not the graph's stays as given, as the recorder keeps it;
-    ``namespace`` ``""`` or ``"/"`` is the root, where every name stays.
+    :data:`NAMESPACED_CLOCK_REMAP`): ``/jet2/afti/measurement``, ``/jet2/clock``;
+    the recorder's ``/afti/refused/...`` goes there too. A name that is not the
+    graph's stays as given, as the recorder keeps it; in the root namespace
+    (:func:`is_root`) every name stays.
     """
-    if name not in TYPE_NAMES or namespace in ("", "/"):
+    if is_root(namespace) or not (name in TYPE_NAMES or name.startswith(REFUSED_PREFIX + "/")):
         return name
     return namespace.rstrip("/") + name
+
+
+def is_root(namespace: str) -> bool:
+    """``namespace`` is the root one (``/``; ``""`` as a default)."""
+    return namespace in ("", "/")
 
 
 def sample_topics_of(nodes: tuple[str, ...] | list[str], switched_on: Iterable[str] = ()) -> tuple[Topic, ...]:

@@ -33,6 +33,10 @@ def test_the_root_and_foreign_names_stay_as_given():
     assert topics.in_namespace(topics.CLOCK_NAME, "/") == "/clock"
     assert topics.in_namespace("/tf", "/jet2") == "/tf"  # not the graph's: as the recorder keeps it
     assert topics.in_namespace(topics.DIAGNOSTICS.name, "/jet2") == "/jet2/diagnostics"
+    # what a recorder kept apart plays back into the aircraft it was recorded from, not at the root
+    refused = topics.refused_name(topics.ACTUATOR_COMMAND.name)
+    assert topics.in_namespace(refused, "/jet2") == "/jet2/afti/refused/actuator_command"
+    assert topics.in_namespace("/afti/refusedx", "/jet2") == "/afti/refusedx"  # not under the prefix
 
 
 def test_the_recorder_takes_each_topic_from_the_nodes_that_publish_it_and_no_one_else():
