@@ -174,8 +174,8 @@ def play(
         rclpy.init(args=args, context=context, signal_handler_options=SignalHandlerOptions.NO)
         # In the graph's namespace: a recorder there takes the played topics as its own (topics.recorded_producers),
         # unless they are played into a live loop, beside what the loop sends.
-        name = topics.FORCED_PLAYER_NODE if into_live_graph else topics.PLAYER_NODE
-        node = Node(name, namespace=namespace or None, context=context)
+        node_name = topics.FORCED_PLAYER_NODE if into_live_graph else topics.PLAYER_NODE
+        node = Node(node_name, namespace=namespace or None, context=context)
         try:
             pubs = {}
             for name in sorted(chosen):

@@ -376,15 +376,16 @@ def sample_topics_of(nodes: tuple[str, ...] | list[str], switched_on: Iterable[s
 def producers(topic: Topic) -> tuple[str, ...]:
     """The nodes allowed to publish ``topic`` into a consumer (see afti_fcs/wire/sender_check.py).
 
-    Its publisher; the reference has two sources, the command a primary and a standby controller,
-    the readiness every node the plant may wait for on it.
+    Its publisher; the reference has two sources, the readiness every node the plant may wait for
+    on it, and what the controller publishes (the command above all) a primary and a standby
+    controller, which publishes all of it once it took over.
     """
     if topic is REFERENCE:
         return COMMAND_SOURCES
-    if topic is ACTUATOR_COMMAND:
-        return (CONTROLLER_NODE, CONTROLLER_STANDBY)
     if topic is READY:
         return (CONTROLLER_NODE, CONTROLLER_STANDBY, FDI_NODE, RECORDER_NODE)
+    if topic.publisher == CONTROLLER_NODE:
+        return (CONTROLLER_NODE, CONTROLLER_STANDBY)
     return (topic.publisher,)
 
 
@@ -407,10 +408,9 @@ def refused_name(name: str) -> str:
 def recorded_producers(topic: Topic) -> tuple[str, ...] | None:
     """The nodes whose messages on ``topic`` the recorder records under it; None: anyone's.
 
-    The consumers' producers (:func:`producers`), with the hot standby beside the
-    controller on everything the controller publishes (it publishes it all once
-    it took over), every node of the package on the events, and the player
-    on every topic: a recording of ``afti-fcs play`` keeps the played topics.
+    The consumers' producers (:func:`producers`), every node of the package on
+    the events, and the player on every topic: a recording of ``afti-fcs play``
+    keeps the played topics.
     /diagnostics (any ROS node may report there) and the pilot's stick take
     anyone's.
     """
@@ -418,10 +418,7 @@ def recorded_producers(topic: Topic) -> tuple[str, ...] | None:
         return None
     if topic is EVENTS:
         return (*NODES, CONTROLLER_STANDBY, PLAYER_NODE)
-    named = producers(topic)
-    if CONTROLLER_NODE in named and CONTROLLER_STANDBY not in named:
-        named = (*named, CONTROLLER_STANDBY)
-    return (*named, PLAYER_NODE)
+    return (*producers(topic), PLAYER_NODE)
 
 
 def offered_qos(offered: Iterable[QoSProfile], depth: int) -> QoSProfile | None:
