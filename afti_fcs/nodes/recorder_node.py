@@ -26,9 +26,12 @@ records everything under its topic, as rosbag2 does.
 
 Crash safety: the open chunk is written out ``flush_period_s`` after its first
 message in wall time or in simulated time, whichever comes first; the
-recorder's simulated clock is the latest stamp heard on /clock or
-/afti/measurement (lockstep flies several times faster than real time, so a
-wall-clock period alone would hold several periods of flight). A SIGKILL loses
+recorder's simulated clock is the latest stamp recorded on /afti/measurement,
+or on /clock if the measurement is not recorded (lockstep flies several times
+faster than real time, so a wall-clock period alone would hold several periods
+of flight). Not both: /clock k may be taken before measurement k (another
+reader), and a chunk opened at /clock's instant would hold a sample more than
+the period (0.26 s at 0.25 s, seen in CI). A SIGKILL loses
 the open chunk: less than ``flush_period_s`` of flight in either mode, plus
 what the middleware had delivered but the recorder had not yet taken, and the
 messages held for a writer the graph has not named yet (at most 5 s of them;
@@ -86,8 +89,8 @@ CLOCK_TOPIC = topics.CLOCK_NAME
 DEFAULT_TOPICS = list(topics.RECORDED_TOPIC_NAMES)
 _KNOWN = {t.name: t for t in topics.AFTI_TOPICS}
 _KNOWN_TYPES = {CLOCK_TOPIC: topics.CLOCK_TYPE}
-_SIM_CLOCK_TOPICS = (CLOCK_TOPIC, topics.MEASUREMENT.name)
-"""Topics whose stamp is the sample instant t_k: the recorder's simulated clock."""
+_SIM_CLOCK_TOPICS = (topics.MEASUREMENT.name, CLOCK_TOPIC)
+"""Topics whose stamp is the sample instant t_k; the first of them recorded is the recorder's simulated clock."""
 _DECODED = (topics.GAINS.name, topics.FAILURE.name, topics.EVENTS.name, topics.TICK.name)
 """Topics the recorder reads for the run metadata (rare messages, or only the first one)."""
 
@@ -110,7 +113,7 @@ class RecorderNode(Node):
         super().__init__(self.PARAMETERS.node)
         self._writer: Rosbag2McapWriter | None = None
         self.exit_status = 0
-        self._sim_ns: int | None = None  # the latest sample instant heard (/clock, /afti/measurement)
+        self._sim_ns: int | None = None  # the latest sample instant recorded on self._sim_clock_topic
         self._last_sample: int | None = None  # the run's last sample index, from the first lockstep tick
         self._complete: RunEvent | None = None  # the plant's run_complete event
         self._finishing = False
@@ -144,6 +147,7 @@ class RecorderNode(Node):
             for key in ("flight_condition", "maneuver", "case_id", "mode", "failure_time_s", "detection_delay_s",
                         "integrator_policy", "description")
         }  # fmt: skip
+        self._sim_clock_topic = next((t for t in _SIM_CLOCK_TOPICS if t in self._topics), None)
         bad = [t for t in self._topics if not t.startswith("/")]
         if bad:
             raise ConfigError(f"parameter 'topics' needs absolute names, found {', '.join(bad)}")
@@ -336,7 +340,7 @@ class RecorderNode(Node):
             return
         received = info.received_timestamp or time.time_ns()
         sent = info.source_timestamp or received
-        if name in _SIM_CLOCK_TOPICS:
+        if name == self._sim_clock_topic:
             self._sim_ns = cdr_stamp_ns(data)
         source = like_topic or name
         try:

@@ -22,7 +22,9 @@ import rclpy
 from rclpy.duration import Duration
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
+from rclpy.serialization import serialize_message
 from rosbags.highlevel import AnyReader
+from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from support.process import PARAMS, REPO, NodeProcess, matched, start_node, wait_for
 from support.recordings import check_rosbag2_conformance, check_rosbags_reads
@@ -40,7 +42,7 @@ from afti_fcs.wire import topics
 from afti_fcs.wire.lockstep import TICK_NAMES, tick_position
 from afti_fcs.wire.messages import MEASUREMENT_NAMES, TIMING_NAMES, cdr_stamp_ns, header, joint_state, stamp_ns
 from afti_fcs.wire.records import EventKind, FailureEvent, GainSet, RunEvent
-from afti_fcs.wire.sender_identified import SenderIdentifiedSubscription
+from afti_fcs.wire.sender_identified import SenderIdentifiedSubscription, TakenInfo
 
 pytestmark = pytest.mark.graph
 
@@ -209,6 +211,50 @@ def test_what_is_held_for_an_unnamed_writer_at_the_stop_is_recorded_apart_not_lo
     assert topics.MEASUREMENT.name not in recording.counts()
     held = recording.on("/afti/refused/measurement")
     assert [cdr_stamp_ns(m.data) for m in held] == [k * 20_000_000 for k in range(5)]
+
+
+def test_the_open_chunk_holds_less_than_a_flush_period_of_flight_when_clock_comes_first(tmp_path, domain):
+    """/clock k taken before measurement k (another reader; it happens): still under 0.25 s of flight unflushed.
+
+    The wall clock is frozen, so only the simulated-time flush closes chunks. What a SIGKILL would lose at any
+    instant is the flight between the last measurement written and the last one flushed. With the latest stamp
+    of either topic as the recorder's clock, a chunk opened at /clock k held measurements k .. k + 12 (0.26 s).
+    """
+    path = tmp_path / "clock_first.mcap"
+    topics_param = f"topics:=[{topics.CLOCK_NAME},{topics.MEASUREMENT.name}]"
+    with _recorder_in_this_process(domain, path, topics_param) as (executor, rec, _pub):
+        clock_source = Node("clock_source")
+        clock_pub = clock_source.create_publisher(Clock, topics.CLOCK_NAME, topics.CLOCK_QOS)
+        clock_pub.publish(Clock())
+        _spin_until(executor, lambda: topics.CLOCK_NAME in rec._subs)  # noqa: SLF001 -- subscribed when seen
+        writer = rec._writer  # noqa: SLF001
+        writer._monotonic = lambda: 0.0  # noqa: SLF001 -- wall time stands still
+        writer._last_flush = 0.0  # noqa: SLF001
+        written, flushed, unflushed = [], [None], []
+        flush = writer.flush
+
+        def flush_and_note() -> None:
+            flush()
+            flushed.append(written[-1] if written else None)
+
+        writer.flush = flush_and_note
+        for k in range(100):  # 2 s of flight at T = 0.02 s
+            stamp, now = k * 20_000_000, time.time_ns()
+            info = TakenInfo(source_timestamp=now, received_timestamp=now, publication_sequence_number=k + 1,
+                             publisher_gid=bytes(16))  # fmt: skip
+            clock = Clock(clock=Duration(nanoseconds=stamp).to_msg())
+            rec._record(topics.CLOCK_NAME, serialize_message(clock), info)  # noqa: SLF001
+            written.append(stamp)  # before: a flush inside this write holds it
+            measurement = joint_state(stamp, MEASUREMENT_NAMES, [0.0] * 14)
+            rec._record(topics.MEASUREMENT.name, serialize_message(measurement), info)  # noqa: SLF001
+            if flushed[-1] is not None:  # as the kill test counts: from the last sample the file holds
+                unflushed.append(stamp - flushed[-1])
+        writer.flush = flush
+        clock_source.destroy_node()
+    assert len(flushed) - 1 >= 7  # 2 s of flight, a flush every 0.26 s of it: closed by simulated time
+    assert max(unflushed) < 250_000_000, f"{max(unflushed) * 1e-9:.2f} s of flight in the open chunk"
+    measured = open_recording(path).on(topics.MEASUREMENT.name)
+    assert [cdr_stamp_ns(m.data) for m in measured] == [k * 20_000_000 for k in range(100)]
 
 
 def test_without_the_rcl_binding_the_events_executor_is_one_line(tmp_path, domain, monkeypatch):
