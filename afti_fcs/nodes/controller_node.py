@@ -179,7 +179,7 @@ class ControllerNode(AftiNode):
             topic.name: FreshStamps(topic.name, self.period_ns) for topic in (topics.MEASUREMENT, topics.REFERENCE)
         }
         if self.standby:
-            self.subscribe(topics.ACTUATOR_COMMAND, self._on_primary_command, sample_qos)
+            self.primary_commands = self.subscribe(topics.ACTUATOR_COMMAND, self._on_primary_command, sample_qos)
             self.takeover_timer = self.create_wall_timer(self.takeover_after_s, self._take_over_if_silent)
             self.takeover_timer.cancel()
         self.ready_pub = self.create_publisher(DiagnosticArray, topics.READY.relative, topics.READY.qos)
@@ -497,6 +497,10 @@ class ControllerNode(AftiNode):
     def _take_over_if_silent(self) -> None:
         """Standby: the primary did not answer the held sample in time: command the surfaces from now on."""
         self.takeover_timer.cancel()
+        if self._held is not None and not self.active:
+            # The primary's answer may be here unread: a standby held off the CPU past the deadline wakes
+            # with it and this timer ready together, and the SingleThreadedExecutor runs timers first.
+            self.read_waiting(self.primary_commands)
         if self._held is None or self.active:
             return
         stamp, out, wall = self._held

@@ -84,7 +84,10 @@ def _qos(topic: str, metadata: dict[str, str], depth: int):
 
 
 def select(rec: Recording, wanted: Sequence[str] | None) -> list[str]:
-    """Topics of ``rec`` to play (all, or ``wanted``, which must be recorded).
+    """Topics of ``rec`` to play: ``wanted``, which must be recorded, or by default all but the refused.
+
+    What the recorder refused (``/afti/refused/...``: a rogue's messages on the
+    loop's topics) is evidence, not the flight: played only when named.
 
     Raises
     ------
@@ -93,7 +96,7 @@ def select(rec: Recording, wanted: Sequence[str] | None) -> list[str]:
     """
     recorded = sorted(rec.counts())
     if not wanted:
-        chosen = recorded
+        chosen = [t for t in recorded if not topics.is_refused(t)]
     else:
         missing = [t for t in wanted if t not in recorded]
         if missing:
@@ -102,7 +105,9 @@ def select(rec: Recording, wanted: Sequence[str] | None) -> list[str]:
             )
         chosen = list(wanted)
     if not chosen:
-        raise PlaybackError(f"{rec.path}: no messages to play")
+        refused = [t for t in recorded if topics.is_refused(t)]
+        also = f" but what the recorder refused ({', '.join(refused)}; name it in --topics)" if refused else ""
+        raise PlaybackError(f"{rec.path}: no messages to play{also}")
     return chosen
 
 
@@ -127,7 +132,7 @@ def play(
     rate : float
         Speed factor (2 = twice as fast); > 0.
     topic_names : sequence of str, optional
-        Only these topics.
+        Only these topics (default: all recorded but ``/afti/refused/...``, :func:`select`).
     start_offset_s : float
         Start this far (s of log time) into the recording, as ``ros2 bag play
         --start-offset``; what came before is not played.
@@ -162,6 +167,9 @@ def play(
         raise PlaybackError(f"--rate must be > 0, found {rate!r}")
     rec = open_recording(path)
     chosen = set(select(rec, topic_names))
+    left_out = [t for t in sorted(rec.counts()) if topics.is_refused(t) and t not in chosen]
+    if left_out:
+        log(f"leaving out what the recorder refused: {', '.join(left_out)} (name them in --topics to play them)")
     if not rec.finished:
         log(f"afti-fcs: warning: {rec.path} was not finished ({rec.note}); playing what was read")
     messages = [m for m in rec.messages if m.topic in chosen]

@@ -351,7 +351,7 @@ def in_namespace(name: str, namespace: str) -> str:
     graph's stays as given, as the recorder keeps it; in the root namespace
     (:func:`is_root`) every name stays.
     """
-    if is_root(namespace) or not (name in TYPE_NAMES or name.startswith(REFUSED_PREFIX + "/")):
+    if is_root(namespace) or not (name in TYPE_NAMES or is_refused(name)):
         return name
     return namespace.rstrip("/") + name
 
@@ -403,6 +403,11 @@ REFUSED_PREFIX = "/afti/refused"
 def refused_name(name: str) -> str:
     """The recording's topic for messages on ``name`` (``/afti/...``) that did not come from its producers."""
     return REFUSED_PREFIX + name.removeprefix("/afti")
+
+
+def is_refused(name: str) -> bool:
+    """``name`` is where the recorder kept what it refused (:func:`refused_name`)."""
+    return name.startswith(REFUSED_PREFIX + "/")
 
 
 def recorded_producers(topic: Topic) -> tuple[str, ...] | None:

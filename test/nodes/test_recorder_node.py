@@ -213,6 +213,24 @@ def test_what_is_held_for_an_unnamed_writer_at_the_stop_is_recorded_apart_not_lo
     assert [cdr_stamp_ns(m.data) for m in held] == [k * 20_000_000 for k in range(5)]
 
 
+def test_without_the_rcl_binding_the_recorder_says_it_cannot_keep_intruders_apart(tmp_path, domain, monkeypatch,
+                                                                                  capfd):  # fmt: skip
+    """No sender identity: one warning at start-up, and a rogue's measurement is recorded under the topic."""
+    monkeypatch.setattr(recorder_node, "sender_identity_available", lambda: False)
+    path = tmp_path / "r.mcap"
+    with _recorder_in_this_process(domain, path, "executor:=single_threaded") as (executor, rec, pub):
+        rogue = Node("rogue_node")
+        fake = rogue.create_publisher(JointState, topics.MEASUREMENT.name, topics.MEASUREMENT.qos)
+        _spin_until(executor, lambda: fake.get_subscription_count() >= 1)
+        pub.publish(joint_state(0, MEASUREMENT_NAMES, [0.0] * 14))
+        fake.publish(joint_state(20_000_000, MEASUREMENT_NAMES, [1.0] * 14))
+        _spin_until(executor, lambda: rec._writer.counts.get(topics.MEASUREMENT.name, 0) >= 2)  # noqa: SLF001
+        rogue.destroy_node()
+    warnings = [line for line in capfd.readouterr().err.splitlines() if "cannot identify the senders" in line]
+    assert len(warnings) == 1 and "keep_intruders_apart has no effect" in warnings[0], warnings
+    assert open_recording(path).counts() == {topics.MEASUREMENT.name: 2}
+
+
 def test_the_open_chunk_holds_less_than_a_flush_period_of_flight_when_clock_comes_first(tmp_path, domain):
     """/clock k taken before measurement k (another reader; it happens): still under 0.25 s of flight unflushed.
 

@@ -1,0 +1,100 @@
+"""The hot standby's takeover decision, in this process: no graph, the timer's callback called by hand."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+from support.process import PARAMS
+
+from afti_fcs.core.units import SURFACE_NAMES
+from afti_fcs.graph.launcher import NodeSpec
+from afti_fcs.nodes import base
+from afti_fcs.nodes.controller_node import ControllerNode
+from afti_fcs.wire import topics
+from afti_fcs.wire.messages import joint_state, stamp_ns
+from afti_fcs.wire.sender_identified import SenderIdentifiedSubscription
+
+pytestmark = pytest.mark.graph
+
+T_NS = 20_000_000
+
+
+@pytest.fixture(params=[True, False], ids=["rcl_take", "rclpy_subscription"])
+def standby_and_primary(request, tmp_path, domain, monkeypatch):
+    """A lockstep standby ControllerNode and a stand-in primary (a node named controller_node), matched."""
+    monkeypatch.setattr(base, "sender_identity_available", lambda: request.param)
+    spec = NodeSpec(topics.CONTROLLER_NODE, PARAMS / "demo" / "g_command_failure_lockstep.yaml",
+                    {"role": "standby"}, name=topics.CONTROLLER_STANDBY)  # fmt: skip
+    argv = spec.argv(spec.renamed_params(tmp_path))
+    rclpy.init(args=argv[argv.index("--ros-args") :], domain_id=domain)
+    theirs = rclpy.Context()  # the remap renames every node of a context: the primary gets its own
+    rclpy.init(context=theirs, domain_id=domain)
+    try:
+        standby = ControllerNode()
+        primary = Node(topics.CONTROLLER_NODE, context=theirs)
+        command = primary.create_publisher(JointState, topics.ACTUATOR_COMMAND.name, topics.ACTUATOR_COMMAND.qos)
+        heard: list[int] = []
+        primary.create_subscription(
+            JointState, topics.ACTUATOR_COMMAND.name, lambda m: heard.append(stamp_ns(m.header.stamp)),
+            topics.ACTUATOR_COMMAND.qos,
+        )  # fmt: skip
+        executor = SingleThreadedExecutor()
+        executor.add_node(standby)
+        deadline = time.monotonic() + 20.0
+
+        def named() -> bool:  # the standby's sender check must know the primary's writer by name
+            writers = standby.get_publishers_info_by_topic(topics.ACTUATOR_COMMAND.name)
+            return any(w.node_name == topics.CONTROLLER_NODE for w in writers)
+
+        while not (command.get_subscription_count() >= 2 and named()) and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.05)
+        assert named(), "the standby never saw the stand-in primary"
+        assert isinstance(standby.primary_commands, SenderIdentifiedSubscription) is request.param
+        yield standby, primary, command, heard
+        executor.shutdown()
+        for waitable in list(standby.waitables):
+            waitable.destroy()
+        primary.destroy_node()
+        standby.destroy_node()
+    finally:
+        rclpy.try_shutdown(context=theirs)
+        rclpy.try_shutdown()
+
+
+def test_a_primary_answer_waiting_unread_when_the_deadline_passes_is_read_first(standby_and_primary):
+    """The standby was off the CPU past its deadline and wakes with the primary's answer and its timer ready.
+
+    It must read the answer and stay passive: the SingleThreadedExecutor runs the timer first, and without
+    that read the standby took over from a primary that had answered. With the sender identified (through
+    rcl) or not (rclpy's plain subscription).
+    """
+    standby, primary, command, heard = standby_and_primary
+    stamp = 3 * T_NS
+    standby._sample(stamp, stamp * 1e-9, np.zeros(6), np.zeros(6), np.zeros(8))  # noqa: SLF001
+    assert standby._held is not None and not standby.active  # noqa: SLF001 -- computed, held for the primary
+    command.publish(joint_state(stamp, SURFACE_NAMES, [0.0] * len(SURFACE_NAMES)))
+    probe = SingleThreadedExecutor(context=primary.context)  # the stand-in's own reader hears it: delivered
+    probe.add_node(primary)
+    deadline = time.monotonic() + 10.0
+    while not heard and time.monotonic() < deadline:
+        probe.spin_once(timeout_sec=0.05)
+    probe.shutdown()
+    assert heard == [stamp]
+    standby._take_over_if_silent()  # noqa: SLF001 -- the deadline's callback, before the standby read the answer
+    assert not standby.active
+    assert standby._held is None and standby.primary_stamp == stamp  # noqa: SLF001
+
+
+def test_a_silent_primary_is_taken_over_from(standby_and_primary):
+    """Nothing waiting: the deadline's callback takes over, sends the held sample's command and says so."""
+    standby, *_ = standby_and_primary
+    stamp = 3 * T_NS
+    standby._sample(stamp, stamp * 1e-9, np.zeros(6), np.zeros(6), np.zeros(8))  # noqa: SLF001
+    standby._take_over_if_silent()  # noqa: SLF001
+    assert standby.active and standby._held is None  # noqa: SLF001
