@@ -110,8 +110,11 @@ def add_parsers(sub) -> None:
     p.add_argument("--start-offset", type=_non_negative, default=0.0, metavar="S",
                    help="start S seconds into the recording (default 0)")  # fmt: skip
     p.add_argument("--loop", action="store_true", help="play again from the start until interrupted")
-    p.add_argument("--topics", nargs="+",
-                   help="only these topics (default: all recorded but what the recorder refused, /afti/refused/...)")
+    p.add_argument(
+        "--topics",
+        nargs="+",
+        help="only these topics (default: all recorded but what the recorder refused, /afti/refused/...)",
+    )
     p.add_argument("--wait-for-subscribers", type=int, default=0, metavar="N",
                    help="wait until every topic has N subscribers before starting (default 0)")  # fmt: skip
     p.add_argument("--wait-timeout", type=_positive, default=10.0, help="seconds to wait for subscribers/acks")
