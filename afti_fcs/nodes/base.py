@@ -176,14 +176,18 @@ class AftiNode(Node):
     def read_waiting(subscription: Any) -> None:
         """Hand ``subscription``'s callback every message waiting on it now, ahead of the executor.
 
-        For a decision that must not be made on a stale view, such as a timer that became ready in the
-        same wake-up as a message (the SingleThreadedExecutor runs timers first). ``subscription`` is what
-        :meth:`subscribe` returned; the executor's own take then finds nothing and calls nothing.
+        For a decision that must not be made on a stale view, such as a deadline timer whose event
+        came ahead of a message's. ``subscription`` is what :meth:`subscribe` returned; the executor's
+        own take then finds nothing and calls nothing.
         """
         if isinstance(subscription, SenderIdentifiedSubscription):
-            subscription.execute(subscription.take_data())
+            subscription.execute(subscription.take_data()).close()  # its awaitable is for an executor
             return
-        while (taken := subscription.handle.take_message(subscription.msg_type, subscription.raw)) is not None:
+        while True:
+            with subscription.handle:
+                taken = subscription.handle.take_message(subscription.msg_type, subscription.raw)
+            if taken is None:
+                return
             subscription.callback(taken[0])
 
     def _deliver(self, check: SenderCheck, admission: Admission, callback: Callable[[Any], None]) -> None:

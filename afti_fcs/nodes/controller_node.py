@@ -498,8 +498,8 @@ class ControllerNode(AftiNode):
         """Standby: the primary did not answer the held sample in time: command the surfaces from now on."""
         self.takeover_timer.cancel()
         if self._held is not None and not self.active:
-            # The primary's answer may be here unread: a standby held off the CPU past the deadline wakes
-            # with it and this timer ready together, and the SingleThreadedExecutor runs timers first.
+            # The primary's answer may be here unread: a standby held off the CPU past the deadline can wake
+            # with this timer's event queued ahead of it (EventsExecutor), or it landed after the wait.
             self.read_waiting(self.primary_commands)
         if self._held is None or self.active:
             return

@@ -25,13 +25,15 @@ metadata read it, and the evidence is kept. ``keep_intruders_apart`` false
 records everything under its topic, as rosbag2 does.
 
 Crash safety: the open chunk is written out ``flush_period_s`` after its first
-message in wall time or in simulated time, whichever comes first; the
-recorder's simulated clock is the latest stamp recorded on /afti/measurement,
-or on /clock if the measurement is not recorded (lockstep flies several times
-faster than real time, so a wall-clock period alone would hold several periods
-of flight). Not both: /clock k may be taken before measurement k (another
-reader), and a chunk opened at /clock's instant would hold a sample more than
-the period (0.26 s at 0.25 s, seen in CI). A SIGKILL loses
+message in wall time, or once simulated time is ``flush_period_s`` past the
+newest instant the file holds, whichever comes first; the recorder's simulated
+clock is the latest stamp recorded on /afti/measurement, or on /clock if the
+measurement is not recorded (lockstep flies several times faster than real
+time, so a wall-clock period alone would hold several periods of flight). Not
+both, and not counted from the chunk's first message: /clock k may be taken
+before measurement k (another reader), and a chunk opened at that instant, or
+by the next measurement, held a sample more than the period (0.26 s at 0.25 s,
+lost in CI). A SIGKILL loses
 the open chunk: less than ``flush_period_s`` of flight in either mode, plus
 what the middleware had delivered but the recorder had not yet taken, and the
 messages held for a writer the graph has not named yet (at most 5 s of them;

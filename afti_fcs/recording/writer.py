@@ -102,9 +102,10 @@ class FlushPolicy:
     chunk_size_bytes : int
         Close the chunk once it holds about this many bytes of messages.
     flush_period_s : float
-        Close the chunk this long after its first message (s), in wall time or in
-        simulated time (the ``sim_time_ns`` passed with the messages), whichever
-        passes first.
+        Close the chunk this long after its first message in wall time (s), or
+        once the simulated time (the ``sim_time_ns`` passed with the messages) is
+        this far past the newest instant the file already holds, whichever comes
+        first: an unfinished file then misses less than this much of the flight.
     """
 
     chunk_size_bytes: int = 256 * 1024
@@ -213,7 +214,11 @@ class Rosbag2McapWriter:
         self._channels: dict[str, _Channel] = {}
         self._pending_bytes = 0
         self._last_flush = self._monotonic()
-        self._sim_open_ns: int | None = None  # simulated time of the open chunk's first message
+        # The simulated-time flush counts from what the file holds, not from the open chunk's first
+        # message: that one may already be a sample past it (a chunk opened by the next measurement
+        # held 0.26 s of flight at a 0.25 s period).
+        self._sim_held_ns: int | None = None  # the newest simulated instant in the file (or the first one given)
+        self._sim_latest_ns: int | None = None  # the newest simulated instant written
         self._first_ns: int | None = None
         self._last_ns: int | None = None
         self._finished = False
@@ -364,8 +369,10 @@ class Rosbag2McapWriter:
         self._first_ns = log_time_ns if self._first_ns is None else min(self._first_ns, log_time_ns)
         self._last_ns = log_time_ns if self._last_ns is None else max(self._last_ns, log_time_ns)
         self._pending_bytes += len(data) + _MESSAGE_OVERHEAD
-        if sim_time_ns is not None and self._sim_open_ns is None:
-            self._sim_open_ns = int(sim_time_ns)
+        if sim_time_ns is not None:
+            self._sim_latest_ns = int(sim_time_ns)
+            if self._sim_held_ns is None:
+                self._sim_held_ns = self._sim_latest_ns
         self.maybe_flush(sim_time_ns)
 
     def maybe_flush(self, sim_time_ns: int | None = None) -> bool:
@@ -375,8 +382,8 @@ class Rosbag2McapWriter:
             return False
         due = self._pending_bytes >= self.policy.chunk_size_bytes
         due = due or self._monotonic() - self._last_flush >= self.policy.flush_period_s
-        if not due and sim_time_ns is not None and self._sim_open_ns is not None:
-            elapsed = int(sim_time_ns) - self._sim_open_ns
+        if not due and sim_time_ns is not None and self._sim_held_ns is not None:
+            elapsed = int(sim_time_ns) - self._sim_held_ns
             due = elapsed >= self._period_ns or elapsed < 0  # < 0: time went back (a new run)
         if not due:
             return False
@@ -392,7 +399,7 @@ class Rosbag2McapWriter:
             raise self._fail(exc) from None
         self._pending_bytes = 0
         self._last_flush = self._monotonic()
-        self._sim_open_ns = None
+        self._sim_held_ns = self._sim_latest_ns
         self.flushes += 1
 
     def add_metadata(self, name: str, values: Mapping[str, object]) -> None:

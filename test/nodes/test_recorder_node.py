@@ -231,20 +231,34 @@ def test_without_the_rcl_binding_the_recorder_says_it_cannot_keep_intruders_apar
     assert open_recording(path).counts() == {topics.MEASUREMENT.name: 2}
 
 
-def test_the_open_chunk_holds_less_than_a_flush_period_of_flight_when_clock_comes_first(tmp_path, domain):
-    """/clock k taken before measurement k (another reader; it happens): still under 0.25 s of flight unflushed.
+def _arrivals(order: str, samples: int) -> list[tuple[str, int]]:
+    """(topic, sample) in the order the recorder takes them: ``clock_first`` (another reader's /clock k
+    before measurement k), ``bursts`` (a gathered take: three measurements, then their three /clock),
+    ``measurement_only``."""
+    if order == "clock_first":
+        return [(name, k) for k in range(samples) for name in (topics.CLOCK_NAME, topics.MEASUREMENT.name)]
+    if order == "bursts":
+        return [(name, k) for b in range(0, samples, 3) for name in (topics.MEASUREMENT.name, topics.CLOCK_NAME)
+                for k in range(b, min(b + 3, samples))]  # fmt: skip
+    return [(topics.MEASUREMENT.name, k) for k in range(samples)]
 
-    The wall clock is frozen, so only the simulated-time flush closes chunks. What a SIGKILL would lose at any
-    instant is the flight between the last measurement written and the last one flushed. With the latest stamp
-    of either topic as the recorder's clock, a chunk opened at /clock k held measurements k .. k + 12 (0.26 s).
+
+@pytest.mark.parametrize("order", ["clock_first", "bursts", "measurement_only"])
+def test_the_open_chunk_holds_less_than_a_flush_period_of_flight(tmp_path, domain, order):
+    """Whatever order /clock and the measurement are taken in: under 0.25 s of flight unflushed, at any instant.
+
+    The wall clock is frozen, so only the simulated-time flush closes chunks. What a SIGKILL would lose is the
+    flight between the last measurement written and the last one in the file. With the latest stamp of either
+    topic as the recorder's clock, a chunk opened at /clock k held measurements k .. k + 12 (0.26 s, lost in CI);
+    with a chunk's period counted from its first message, one opened by measurement k did too.
     """
-    path = tmp_path / "clock_first.mcap"
-    topics_param = f"topics:=[{topics.CLOCK_NAME},{topics.MEASUREMENT.name}]"
-    with _recorder_in_this_process(domain, path, topics_param) as (executor, rec, _pub):
+    path = tmp_path / f"{order}.mcap"
+    names = [topics.MEASUREMENT.name] if order == "measurement_only" else [topics.CLOCK_NAME, topics.MEASUREMENT.name]
+    with _recorder_in_this_process(domain, path, f"topics:=[{','.join(names)}]") as (executor, rec, _pub):
         clock_source = Node("clock_source")
-        clock_pub = clock_source.create_publisher(Clock, topics.CLOCK_NAME, topics.CLOCK_QOS)
-        clock_pub.publish(Clock())
-        _spin_until(executor, lambda: topics.CLOCK_NAME in rec._subs)  # noqa: SLF001 -- subscribed when seen
+        if topics.CLOCK_NAME in names:
+            clock_source.create_publisher(Clock, topics.CLOCK_NAME, topics.CLOCK_QOS).publish(Clock())
+            _spin_until(executor, lambda: topics.CLOCK_NAME in rec._subs)  # noqa: SLF001 -- subscribed when seen
         writer = rec._writer  # noqa: SLF001
         writer._monotonic = lambda: 0.0  # noqa: SLF001 -- wall time stands still
         writer._last_flush = 0.0  # noqa: SLF001
@@ -256,20 +270,21 @@ def test_the_open_chunk_holds_less_than_a_flush_period_of_flight_when_clock_come
             flushed.append(written[-1] if written else None)
 
         writer.flush = flush_and_note
-        for k in range(100):  # 2 s of flight at T = 0.02 s
+        record = rec._record  # noqa: SLF001 -- as _on_message would, in the order chosen
+        for sequence, (name, k) in enumerate(_arrivals(order, 100), start=1):  # 2 s of flight at T = 0.02 s
             stamp, now = k * 20_000_000, time.time_ns()
-            info = TakenInfo(source_timestamp=now, received_timestamp=now, publication_sequence_number=k + 1,
+            info = TakenInfo(source_timestamp=now, received_timestamp=now, publication_sequence_number=sequence,
                              publisher_gid=bytes(16))  # fmt: skip
-            clock = Clock(clock=Duration(nanoseconds=stamp).to_msg())
-            rec._record(topics.CLOCK_NAME, serialize_message(clock), info)  # noqa: SLF001
+            if name == topics.CLOCK_NAME:
+                record(name, serialize_message(Clock(clock=Duration(nanoseconds=stamp).to_msg())), info)
+                continue
             written.append(stamp)  # before: a flush inside this write holds it
-            measurement = joint_state(stamp, MEASUREMENT_NAMES, [0.0] * 14)
-            rec._record(topics.MEASUREMENT.name, serialize_message(measurement), info)  # noqa: SLF001
+            record(name, serialize_message(joint_state(stamp, MEASUREMENT_NAMES, [0.0] * 14)), info)
             if flushed[-1] is not None:  # as the kill test counts: from the last sample the file holds
                 unflushed.append(stamp - flushed[-1])
         writer.flush = flush
         clock_source.destroy_node()
-    assert len(flushed) - 1 >= 7  # 2 s of flight, a flush every 0.26 s of it: closed by simulated time
+    assert len(flushed) - 1 >= 7  # 2 s of flight, a flush every 0.26 s of it at most: closed by simulated time
     assert max(unflushed) < 250_000_000, f"{max(unflushed) * 1e-9:.2f} s of flight in the open chunk"
     measured = open_recording(path).on(topics.MEASUREMENT.name)
     assert [cdr_stamp_ns(m.data) for m in measured] == [k * 20_000_000 for k in range(100)]

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from support.process import PARAMS
@@ -52,7 +53,10 @@ def standby_and_primary(request, tmp_path, domain, monkeypatch):
             writers = standby.get_publishers_info_by_topic(topics.ACTUATOR_COMMAND.name)
             return any(w.node_name == topics.CONTROLLER_NODE for w in writers)
 
-        while not (command.get_subscription_count() >= 2 and named()) and time.monotonic() < deadline:
+        def matched() -> bool:  # both readers (the standby's, the stand-in's own) matched, both ways
+            return command.get_subscription_count() >= 2 and standby.primary_commands.get_publisher_count() >= 1
+
+        while not (matched() and named()) and time.monotonic() < deadline:
             executor.spin_once(timeout_sec=0.05)
         assert named(), "the standby never saw the stand-in primary"
         assert isinstance(standby.primary_commands, SenderIdentifiedSubscription) is request.param
@@ -65,6 +69,17 @@ def standby_and_primary(request, tmp_path, domain, monkeypatch):
     finally:
         rclpy.try_shutdown(context=theirs)
         rclpy.try_shutdown()
+
+
+def _wait_until_waiting(standby: ControllerNode, timeout_s: float = 10.0) -> None:
+    """Until the standby's subscription to the primary's commands has a message to take (not taking it)."""
+    handle = standby.primary_commands.handle
+    wait_set = _rclpy.WaitSet(1, 0, 0, 0, 0, 0, standby.context.handle)
+    with handle:
+        wait_set.clear_entities()
+        wait_set.add_subscription(handle)
+        wait_set.wait(int(timeout_s * 1e9))
+        assert wait_set.is_ready("subscription", 0), "the primary's command never reached the standby's reader"
 
 
 def test_a_primary_answer_waiting_unread_when_the_deadline_passes_is_read_first(standby_and_primary):
@@ -86,6 +101,7 @@ def test_a_primary_answer_waiting_unread_when_the_deadline_passes_is_read_first(
         probe.spin_once(timeout_sec=0.05)
     probe.shutdown()
     assert heard == [stamp]
+    _wait_until_waiting(standby)
     standby._take_over_if_silent()  # noqa: SLF001 -- the deadline's callback, before the standby read the answer
     assert not standby.active
     assert standby._held is None and standby.primary_stamp == stamp  # noqa: SLF001

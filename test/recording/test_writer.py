@@ -271,22 +271,29 @@ def test_disk_full_without_room_for_any_index_leaves_a_clean_unfinished_file(tmp
 
 
 def test_flush_period_in_simulated_time(tmp_path):
-    # lockstep: simulated time runs 10 x faster than the (frozen) wall clock; a chunk still closes every 0.25 s
-    # of flight, so an unfinished file misses less than 0.25 s of it
+    # lockstep: simulated time runs 10 x faster than the (frozen) wall clock; a chunk still closes within
+    # 0.25 s of flight of what the file holds, so an unfinished file misses less than 0.25 s of it at any instant
     clock = FakeClock()
     path = tmp_path / "lockstep.mcap"
     writer = Rosbag2McapWriter(path, policy=FlushPolicy(chunk_size_bytes=1 << 20, flush_period_s=0.25), monotonic=clock)
     writer.add_topic(topics.MEASUREMENT.name, topics.MEASUREMENT.type_name, [topics.MEASUREMENT.qos])
     n = 101  # 2 s of flight at 50 Hz, t_k = k T
+    held, missing = None, []  # the last sample the file holds; what a kill after each sample would lose (s)
     for k in range(n):
         clock.t = k * 0.002
         t_ns = k * 20_000_000
+        flushes = writer.flushes
         writer.write(topics.MEASUREMENT.name, _sample(k), log_time_ns=t_ns, publish_time_ns=t_ns, sim_time_ns=t_ns)
-    # a chunk closes at its first sample >= 0.25 s after its first: samples 0-13, 14-27, ..., 84-97
+        held = k if writer.flushes > flushes else held
+        if held is not None:
+            missing.append((k - held) * 0.02)
+    # the first chunk closes at its first sample >= 0.25 s after its first (samples 0-13), every later one
+    # at its first sample >= 0.25 s after the last the file holds: 14-26, 27-39, ..., 79-91
     assert writer.flushes == 7
+    assert max(missing) == pytest.approx(0.24)  # a chunk opened at its first message held 0.26 s
     rec = open_recording(path)
     last_s = _positions(rec)[-1] * 0.02
-    assert last_s == pytest.approx(1.94) and 2.0 - last_s < 0.25
+    assert last_s == pytest.approx(1.82) and 2.0 - last_s < 0.25
     writer.close()
 
 
