@@ -409,8 +409,10 @@ RECORDER = NodeParameters(
                       "on /afti/ready that it is ready; a plant that waits for recorder_node starts the run only "
                       "then, so no sample is heard late as history (afti-fcs demo sets the loop's per-sample topics)"),
         ParameterSpec("chunk_size_kib", P.INTEGER, 256, "close a chunk at this size", unit="KiB", low=1, high=65536),
-        ParameterSpec("flush_period_s", P.DOUBLE, 0.25, "close the open chunk this often", unit="s", low=0.01,
-                      high=10.0),
+        ParameterSpec("flush_period_s", P.DOUBLE, 0.25,
+                      "close the open chunk this long after its first message (wall time) or once simulated time is "
+                      "this far past the newest sample the file holds, whichever comes first: a SIGKILL loses less "
+                      "than this much of the flight", unit="s", low=0.01, high=10.0),
         ParameterSpec("history_depth", P.INTEGER, 1000, "subscription history depth", low=1, high=100000),
         ParameterSpec("gather_s", P.DOUBLE, 0.005,
                       "wall time a wake-up lets further messages arrive before it takes them all: a lockstep sample "
