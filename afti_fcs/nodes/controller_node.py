@@ -178,8 +178,15 @@ class ControllerNode(AftiNode):
         self.fresh = {
             topic.name: FreshStamps(topic.name, self.period_ns) for topic in (topics.MEASUREMENT, topics.REFERENCE)
         }
+        # Matched publishers an input needs before this node says it is ready (/afti/ready).
+        self._publishers_needed = {name: 1 for name in self.inputs}
         if self.standby:
             self.primary_commands = self.subscribe(topics.ACTUATOR_COMMAND, self._on_primary_command, sample_qos)
+            # Ready only once the primary's command is matched too, or a fast lockstep run can end before it
+            # is, with the standby deaf to the primary (seen in CI: a takeover with no primary sample heard).
+            # Its own command publisher is matched to this reader as well (a participant hears itself).
+            self.inputs[topics.ACTUATOR_COMMAND.name] = self.primary_commands
+            self._publishers_needed[topics.ACTUATOR_COMMAND.name] = 2
             self.takeover_timer = self.create_wall_timer(self.takeover_after_s, self._take_over_if_silent)
             self.takeover_timer.cancel()
         self.ready_pub = self.create_publisher(DiagnosticArray, topics.READY.relative, topics.READY.qos)
@@ -245,7 +252,11 @@ class ControllerNode(AftiNode):
 
     # -- inputs -------------------------------------------------------------
     def _unmatched_inputs(self) -> list[str]:
-        return [name for name, sub in self.inputs.items() if sub.get_publisher_count() < 1]
+        return [
+            name
+            for name, sub in self.inputs.items()
+            if sub.get_publisher_count() < self._publishers_needed.get(name, 1)
+        ]
 
     def _announce_ready_when_matched(self) -> None:
         """Once every input has a matched publisher, say so on /afti/ready (the plant waits for it).

@@ -67,11 +67,14 @@ def takeover_default_s(mode: str, period_s: float) -> float:
     """The standby's ``takeover_after_s`` unless given (s).
 
     Real time T/2: its command, sent then, still acts by t_k + T, so with d = T
-    (the frame-synchronous default) no sample goes without one. Lockstep 0.2 s of
-    wall time: some 200 times the primary's usual reply, so a loaded machine
-    does not make a standby take over from a primary that is alive.
+    (the frame-synchronous default) no sample goes without one. Lockstep 1 s of
+    wall time: lockstep has no deadline, so waiting costs only that second once,
+    at a real crash, while a standby that takes over from a live primary leaves
+    two controllers commanding. 0.2 s was not enough: in a full test run the
+    primary answered the first sample 0.21 s after the run start, and the
+    standby took over (1 run in 11 of ``test_hot_standby.py``).
     """
-    return period_s / 2 if mode == "realtime" else 0.2
+    return period_s / 2 if mode == "realtime" else 1.0
 
 
 DETECTION_METHODS = ("default", "mmae", "glr")
@@ -299,7 +302,7 @@ CONTROLLER = NodeParameters(
                       "primary (commands the surfaces) or standby (a hot standby, run as controller_standby: computes "
                       "every sample from the same inputs, silent while the primary's command for each sample arrives, "
                       "and takes over for good when one does not within takeover_after_s)", choices=CONTROLLER_ROLES),
-        ParameterSpec("takeover_after_s", P.DOUBLE, Derived("T / 2 in real time; 0.2 in lockstep"),
+        ParameterSpec("takeover_after_s", P.DOUBLE, Derived("T / 2 in real time; 1.0 in lockstep"),
                       "standby: how long after it computed a sample it waits for the primary's command of that "
                       "sample before it sends its own (real time: run time, so the command still acts by t_k + T; "
                       "lockstep: wall time, well above the primary's reply of about 1 ms)", unit="s", low=1e-3,

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 
 import numpy as np
 import pytest
@@ -26,10 +28,9 @@ pytestmark = pytest.mark.graph
 T_NS = 20_000_000
 
 
-@pytest.fixture(params=[True, False], ids=["rcl_take", "rclpy_subscription"])
-def standby_and_primary(request, tmp_path, domain, monkeypatch):
-    """A lockstep standby ControllerNode and a stand-in primary (a node named controller_node), matched."""
-    monkeypatch.setattr(base, "sender_identity_available", lambda: request.param)
+@contextmanager
+def _standby(tmp_path, domain) -> Iterator[tuple[ControllerNode, rclpy.Context, SingleThreadedExecutor]]:
+    """A lockstep standby ControllerNode spun by the executor yielded, and a context for a stand-in primary."""
     spec = NodeSpec(topics.CONTROLLER_NODE, PARAMS / "demo" / "g_command_failure_lockstep.yaml",
                     {"role": "standby"}, name=topics.CONTROLLER_STANDBY)  # fmt: skip
     argv = spec.argv(spec.renamed_params(tmp_path))
@@ -38,6 +39,29 @@ def standby_and_primary(request, tmp_path, domain, monkeypatch):
     rclpy.init(context=theirs, domain_id=domain)
     try:
         standby = ControllerNode()
+        executor = SingleThreadedExecutor()
+        executor.add_node(standby)
+        yield standby, theirs, executor
+        executor.shutdown()
+        for waitable in list(standby.waitables):
+            waitable.destroy()
+        standby.destroy_node()
+    finally:
+        rclpy.try_shutdown(context=theirs)
+        rclpy.try_shutdown()
+
+
+def _spin_until(executor: SingleThreadedExecutor, done, timeout_s: float = 20.0) -> None:
+    deadline = time.monotonic() + timeout_s
+    while not done() and time.monotonic() < deadline:
+        executor.spin_once(timeout_sec=0.05)
+
+
+@pytest.fixture(params=[True, False], ids=["rcl_take", "rclpy_subscription"])
+def standby_and_primary(request, tmp_path, domain, monkeypatch):
+    """A lockstep standby ControllerNode and a stand-in primary (a node named controller_node), matched."""
+    monkeypatch.setattr(base, "sender_identity_available", lambda: request.param)
+    with _standby(tmp_path, domain) as (standby, theirs, executor):
         primary = Node(topics.CONTROLLER_NODE, context=theirs)
         command = primary.create_publisher(JointState, topics.ACTUATOR_COMMAND.name, topics.ACTUATOR_COMMAND.qos)
         heard: list[int] = []
@@ -45,30 +69,37 @@ def standby_and_primary(request, tmp_path, domain, monkeypatch):
             JointState, topics.ACTUATOR_COMMAND.name, lambda m: heard.append(stamp_ns(m.header.stamp)),
             topics.ACTUATOR_COMMAND.qos,
         )  # fmt: skip
-        executor = SingleThreadedExecutor()
-        executor.add_node(standby)
-        deadline = time.monotonic() + 20.0
 
         def named() -> bool:  # the standby's sender check must know the primary's writer by name
             writers = standby.get_publishers_info_by_topic(topics.ACTUATOR_COMMAND.name)
             return any(w.node_name == topics.CONTROLLER_NODE for w in writers)
 
         def matched() -> bool:  # both readers (the standby's, the stand-in's own) matched, both ways
-            return command.get_subscription_count() >= 2 and standby.primary_commands.get_publisher_count() >= 1
+            return command.get_subscription_count() >= 2 and standby.primary_commands.get_publisher_count() >= 2
 
-        while not (matched() and named()) and time.monotonic() < deadline:
-            executor.spin_once(timeout_sec=0.05)
+        _spin_until(executor, lambda: matched() and named())
         assert named(), "the standby never saw the stand-in primary"
         assert isinstance(standby.primary_commands, SenderIdentifiedSubscription) is request.param
         yield standby, primary, command, heard
-        executor.shutdown()
-        for waitable in list(standby.waitables):
-            waitable.destroy()
         primary.destroy_node()
-        standby.destroy_node()
-    finally:
-        rclpy.try_shutdown(context=theirs)
-        rclpy.try_shutdown()
+
+
+def test_the_standby_is_ready_only_once_the_primary_s_command_is_matched(tmp_path, domain):
+    """Its readiness (what the plant waits for) counts the primary's command among its inputs.
+
+    Without it a lockstep run could start, and end, before the standby's reader matched the primary's
+    writer: in CI it heard no primary sample at all, and only the run's stall at the kill made it take over
+    at the right sample. Its own command publisher is matched to that reader from the start.
+    """
+    with _standby(tmp_path, domain) as (standby, theirs, executor):
+        _spin_until(executor, lambda: False, timeout_s=0.5)
+        assert standby.primary_commands.get_publisher_count() == 1  # its own
+        assert topics.ACTUATOR_COMMAND.name in standby._unmatched_inputs()  # noqa: SLF001
+        primary = Node(topics.CONTROLLER_NODE, context=theirs)
+        primary.create_publisher(JointState, topics.ACTUATOR_COMMAND.name, topics.ACTUATOR_COMMAND.qos)
+        _spin_until(executor, lambda: topics.ACTUATOR_COMMAND.name not in standby._unmatched_inputs())  # noqa: SLF001
+        assert topics.ACTUATOR_COMMAND.name not in standby._unmatched_inputs()  # noqa: SLF001
+        primary.destroy_node()
 
 
 def _wait_until_waiting(standby: ControllerNode, timeout_s: float = 10.0) -> None:

@@ -65,7 +65,7 @@
       epsilon: 1.0
       sigma: [2.0, 0.021, 1.8, 1.0, 1.0, 1.0]
     role: primary
-    takeover_after_s: 0.2
+    takeover_after_s: 1.0
     crash_at_s: -1.0
 /**/command_node:
   ros__parameters:
