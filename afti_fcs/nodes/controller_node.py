@@ -178,8 +178,8 @@ class ControllerNode(AftiNode):
         self.fresh = {
             topic.name: FreshStamps(topic.name, self.period_ns) for topic in (topics.MEASUREMENT, topics.REFERENCE)
         }
-        # Matched publishers an input needs before this node says it is ready (/afti/ready).
-        self._publishers_needed = {name: 1 for name in self.inputs}
+        # Matched publishers an input needs before this node says it is ready (/afti/ready), where not 1.
+        self._publishers_needed: dict[str, int] = {}
         if self.standby:
             self.primary_commands = self.subscribe(topics.ACTUATOR_COMMAND, self._on_primary_command, sample_qos)
             # Ready only once the primary's command is matched too, or a fast lockstep run can end before it

@@ -167,8 +167,8 @@ def play(
         raise PlaybackError(f"--rate must be > 0, found {rate!r}")
     rec = open_recording(path)
     chosen = set(select(rec, topic_names))
-    left_out = [t for t in sorted(rec.counts()) if topics.is_refused(t) and t not in chosen]
-    if left_out and not topic_names:
+    left_out = [] if topic_names else [t for t in sorted(rec.counts()) if topics.is_refused(t)]
+    if left_out:
         log(f"leaving out what the recorder refused: {', '.join(left_out)} (name them in --topics to play them)")
     if not rec.finished:
         log(f"afti-fcs: warning: {rec.path} was not finished ({rec.note}); playing what was read")
