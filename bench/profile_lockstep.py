@@ -11,7 +11,11 @@ factor is simulated s per wall s. The figures printed are medians over the runs.
 ``--py-spy DIR`` also records every node of the first run of each variant with
 py-spy (``py-spy record --format raw``, attached once the run has started, idle
 samples excluded) and prints each node's top frames by own and total samples;
-the collapsed stacks stay in DIR (feed them to flamegraph.pl or speedscope).
+the collapsed stacks stay in DIR (feed them to flamegraph.pl or speedscope). Each
+variant also prints the CPU time each node used per sample, from the run start
+until the plant exited (/proc/PID/stat, read every 5 ms), and their sum over the
+CPUs: the wall time a sample would take if the nodes' work packed the CPUs
+perfectly.
 py-spy is not a project requirement: ``.venv/bin/pip install py-spy``.
 
 Run: ``ROS_DOMAIN_ID=63 .venv/bin/python bench/profile_lockstep.py --runs 3 --py-spy /tmp/afti_prof``.
@@ -20,6 +24,7 @@ Run: ``ROS_DOMAIN_ID=63 .venv/bin/python bench/profile_lockstep.py --runs 3 --py
 from __future__ import annotations
 
 import argparse
+import os
 import re
 import shutil
 import statistics
@@ -76,14 +81,44 @@ def plant_times(log: Path) -> tuple[float, float]:
     return start, end
 
 
-def _spy_when_started(graph: NodeGraph, out_dir: Path, spies: list[subprocess.Popen]) -> None:
-    """Attach py-spy to every node once the plant has logged its run start."""
+def _wait_for_run_start(graph: NodeGraph) -> None:
+    """Return once the plant has logged its run start (or after 120 s)."""
     log = graph.log_dir / f"{topics.PLANT_NODE}.log"
     deadline = time.monotonic() + 120.0
     while time.monotonic() < deadline:
         if log.exists() and "event run_start" in log.read_text(encoding="utf-8", errors="replace"):
-            break
+            return
         time.sleep(0.005)
+
+
+def cpu_s(pid: int) -> float | None:
+    """CPU time (user + system, s) process ``pid`` has used so far, or None if it is gone."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rpartition(")")[2].split()
+    except OSError:
+        return None
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")  # utime, stime
+
+
+def _meter_cpu(graph: NodeGraph, at_start: dict[str, float], latest: dict[str, float], done: threading.Event) -> None:
+    """Each node's CPU time at the plant's run start into ``at_start``, then its latest reading into ``latest``
+    every 5 ms until ``done`` (the plant's last reading is the one before its process went)."""
+    _wait_for_run_start(graph)
+    for name, proc in graph.processes.items():
+        used = cpu_s(proc.pid)
+        if used is not None:
+            at_start[name] = used
+    while not done.is_set():
+        for name, proc in graph.processes.items():
+            used = cpu_s(proc.pid)
+            if used is not None:
+                latest[name] = used
+        done.wait(0.005)
+
+
+def _spy_when_started(graph: NodeGraph, out_dir: Path, spies: list[subprocess.Popen]) -> None:
+    """Attach py-spy to every node once the plant has logged its run start."""
+    _wait_for_run_start(graph)
     spy = shutil.which("py-spy") or str(Path(__file__).resolve().parents[1] / ".venv" / "bin" / "py-spy")
     for name, proc in graph.processes.items():
         cmd = [spy, "record", "--pid", str(proc.pid), "--format", "raw", "--rate", "1000",
@@ -91,19 +126,30 @@ def _spy_when_started(graph: NodeGraph, out_dir: Path, spies: list[subprocess.Po
         spies.append(subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
 
 
-def fly(variant: str, duration_s: float, log_dir: Path, spy_dir: Path | None, extra) -> float:
-    """Fly one run; return its wall time (s, run start to run complete)."""
+def fly(variant: str, duration_s: float, log_dir: Path, spy_dir: Path | None, extra) -> tuple[float, dict[str, float]]:
+    """Fly one run; return its wall time (s, run start to run complete) and the CPU time (s) each node used
+    from the run start until the plant exited."""
     graph = build_graph(variant, duration_s, log_dir, extra)
     spies: list[subprocess.Popen] = []
+    at_start: dict[str, float] = {}
+    latest: dict[str, float] = {}
+    done = threading.Event()
     graph.start()
+    meter = threading.Thread(target=_meter_cpu, args=(graph, at_start, latest, done), daemon=True)
+    meter.start()
     watcher = None
     if spy_dir is not None:
         spy_dir.mkdir(parents=True, exist_ok=True)
         watcher = threading.Thread(target=_spy_when_started, args=(graph, spy_dir, spies), daemon=True)
         watcher.start()
+    used: dict[str, float] = {}
     try:
         rc = graph.wait(topics.PLANT_NODE, 300.0)
+        done.set()
+        meter.join(5.0)
+        used = {name: latest[name] - at_start[name] for name in at_start if name in latest}
     finally:
+        done.set()
         exits = graph.stop(order=[n for n in STOP_ORDER if n in graph.processes])
         if watcher is not None:
             watcher.join(5.0)
@@ -111,7 +157,7 @@ def fly(variant: str, duration_s: float, log_dir: Path, spy_dir: Path | None, ex
             spy.wait(30.0)
     check_exits(exits, rc, 300.0, log_dir)
     start, end = plant_times(log_dir / f"{topics.PLANT_NODE}.log")
-    return end - start
+    return end - start, used
 
 
 def _frame(entry: str) -> str:
@@ -179,18 +225,28 @@ def main() -> None:
     extra = parse_overrides(args.set)
     work = args.work or Path(tempfile.mkdtemp(prefix="afti_profile_"))
     walls: dict[str, list[float]] = {v: [] for v in args.variants}
+    cpu: dict[str, dict[str, list[float]]] = {v: {} for v in args.variants}
+    samples = round(args.duration / 0.02) + 1
     for i in range(args.runs):
         for variant in args.variants:
             spy_dir = args.py_spy / variant if args.py_spy is not None and i == 0 else None
-            wall = fly(variant, args.duration, work / f"{variant}_{i}", spy_dir, extra)
+            wall, used = fly(variant, args.duration, work / f"{variant}_{i}", spy_dir, extra)
             walls[variant].append(wall)
+            for name, seconds in used.items():
+                cpu[variant].setdefault(name, []).append(seconds)
             print(f"run {i} {variant:16s} wall {wall:6.3f} s  RTF {args.duration / wall:5.1f}", flush=True)
     print(f"\n{args.duration:g} s lockstep case, median of {args.runs} (logs in {work}):")
     for variant, values in walls.items():
         med = statistics.median(values)
-        per_sample_ms = med / (round(args.duration / 0.02) + 1) * 1e3
+        per_sample_ms = med / samples * 1e3
         print(f"  {variant:16s} wall {med:6.3f} s  RTF {args.duration / med:5.1f}  ({per_sample_ms:.2f} ms/sample; "
               f"runs {', '.join(f'{v:.3f}' for v in values)})")  # fmt: skip
+        if cpu[variant]:
+            per_node = {name: statistics.median(v) / samples * 1e3 for name, v in sorted(cpu[variant].items())}
+            listed = ", ".join(f"{name} {ms:.3f}" for name, ms in per_node.items())
+            total, cpus = sum(per_node.values()), os.cpu_count() or 1
+            print(f"  {'':16s} CPU ms per sample (median): {listed}; all {total:.3f} "
+                  f"(on {cpus} CPUs at least {total / cpus:.3f} ms of wall)")  # fmt: skip
     if args.py_spy is not None:
         for variant in args.variants:
             for raw in sorted((args.py_spy / variant).glob("*.txt")):

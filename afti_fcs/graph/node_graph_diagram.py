@@ -8,7 +8,8 @@ the standby controller); who subscribes is declared here, once
 modules make. Three kinds of edge keep the picture readable:
 
 - ``==>`` the critical path of every sample, plant -> controller -> plant;
-- ``-->`` the other inputs a node acts on (reference, failure, tick, detection, readiness, stick);
+- ``-->`` the other inputs a node acts on (reference, failure, tick, detection, readiness, the recorder's
+  progress, stick);
 - ``-.->`` what only the recorder reads (it records every topic, so its edges
   from the loop's inputs are left out), and what every node publishes or reads
   (/clock, the run start, events, diagnostics), drawn to and from one "every
@@ -47,6 +48,7 @@ SUBSCRIBERS: dict[str, tuple[str, ...]] = {
     topics.FDI_STATUS.name: (topics.CONTROLLER_NODE,),  # lockstep, reconfigure_on: detector
     topics.TICK.name: topics.TICK_NODES,
     topics.READY.name: (topics.PLANT_NODE,),
+    topics.RECORDER_PROGRESS.name: (topics.PLANT_NODE,),  # lockstep: the recorder paces the run
     topics.STICK.name: (topics.STICK_NODE,),
     topics.RUN_START.name: (EVERY_NODE,),  # real time: each node but the plant learns t = 0 from it
     topics.CLOCK_NAME: (EVERY_NODE,),  # use_sim_time

@@ -55,6 +55,13 @@ advanced with the held command, so the run never stalls; that sample's
 fallback (the held command, or neutral once timed out) enters the delay line
 in place of the missing command and acts d after the sample, as a computed one
 would.
+
+A recorder paces a lockstep run: once it has said on /afti/recorder/progress
+which sample it has taken, the plant publishes no sample more than
+``lockstep_recorder_lead_samples`` past it. Lockstep waits for the loop's
+nodes, not for the recorder, so a recorder held off the CPU (the plant and the
+controller on SCHED_FIFO on both cores, a process stopped) used to fall
+behind its 1000-sample history and lose what overflowed it, without a word.
 """
 
 from __future__ import annotations
@@ -95,6 +102,7 @@ from afti_fcs.wire.command_timeout import CommandTimeout
 from afti_fcs.wire.latency import LatencyHistogram
 from afti_fcs.wire.lockstep import (
     HELD,
+    PACER,
     TICK_NAMES,
     Held,
     LockstepScheduler,
@@ -178,6 +186,8 @@ class PlantNode(AftiNode):
         self.startup_timeout_s = self.parameter("startup_timeout_s")
         self.wait_for_nodes = self.parameter("wait_for_nodes")
         self.ack_every = self.parameter("lockstep_ack_every")
+        self.recorder_lead = self.parameter("lockstep_recorder_lead_samples")
+        self.recorder_wait_s = self.parameter("lockstep_recorder_wait_s")
         self.use_injector = self.parameter("use_failure_injector")
         self.computation_delay_s = self.parameter("computation_delay_s")
         self.disturbances = specs.plant_disturbances(self.parameter)
@@ -291,7 +301,11 @@ class PlantNode(AftiNode):
             publish=self._publish_sample,
             step=self._lockstep_step,
             on_silent=self._on_silent,
+            lead=self.recorder_lead if self.mode is Mode.LOCKSTEP else 0,
+            lead_wait_s=self.recorder_wait_s,
         )
+        if self.lockstep.lead:
+            self.subscribe(topics.RECORDER_PROGRESS, self._on_recorder_progress)
         # The tick carries the run's last sample, so the nodes that publish ahead of it stop there.
         self._tick_values = tick_position(self.lockstep.final_index, self.tick_samples)
         self.ready_nodes: set[str] = set()
@@ -416,6 +430,9 @@ class PlantNode(AftiNode):
             self.lockstep.feed("failure_status", j, HELD)
         for j in span:
             self.lockstep.feed("failure_status", j, status)
+
+    def _on_recorder_progress(self, msg: Header) -> None:
+        self.lockstep.pace(sample_index(stamp_ns(msg.stamp), self.period_ns))
 
     def _on_failure_event(self, msg: DiagnosticArray) -> None:
         if self.mode is Mode.LOCKSTEP and self.use_injector:
@@ -653,6 +670,13 @@ class PlantNode(AftiNode):
         self.lockstep.watchdog()
 
     def _on_silent(self, k: int, streams: list[str]) -> None:
+        if streams == [PACER]:
+            self.get_logger().warning(
+                f"sample {k}: the recorder has said it took sample {self.lockstep.paced_to} and nothing more for "
+                f"{self.recorder_wait_s} s: the run goes on without waiting for it (what overflows its history "
+                "is lost)"
+            )
+            return
         self.get_logger().warning(f"sample {k}: no {', '.join(streams)} after {self.lockstep_wait_s} s")
 
     # -- real time ------------------------------------------------------------------

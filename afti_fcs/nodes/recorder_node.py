@@ -1,7 +1,7 @@
 """recorder_node: record the afti topics to a rosbag2-compatible MCAP file.
 
 Subscribes to the afti topics (all of :data:`~afti_fcs.wire.topics.AFTI_TOPICS`
-and /clock by default, or the ``topics`` parameter), takes the serialized
+but its own /afti/recorder/progress, and /clock, by default, or the ``topics`` parameter), takes the serialized
 messages as they arrive, each with rcl's message info (no deserialization on
 the hot path; :class:`~afti_fcs.wire.sender_identified.SenderIdentifiedSubscription`,
 which either executor serves) and writes them with :class:`~afti_fcs.recording.writer.Rosbag2McapWriter`:
@@ -43,6 +43,14 @@ A full disk: one line on stderr saying what the file holds, the file finished in
 place as far as it got (:func:`afti_fcs.recording.repair.finish_in_place`), and
 exit status 1; the other nodes fly on.
 
+Pacing: the recorder says on /afti/recorder/progress which sample instant it
+has taken last (the newest /afti/measurement stamp; 0 when it says it is
+ready), every 0.5 s of flight. A lockstep plant stays at most
+``lockstep_recorder_lead_samples`` (500) ahead of it, so the recorder falls
+behind by less than its ``history_depth`` (1000) however long it is held off
+the CPU, up to the plant's ``lockstep_recorder_wait_s``; a lockstep run is otherwise
+paced by the loop alone, and a recorder behind it lost what overflowed.
+
 The ``afti_fcs`` record says whether the run completed: ``run_complete`` (the
 plant's run_complete event was heard), ``samples_recorded`` (/afti/measurement
 messages) and, when known, ``samples_expected`` (the event's count, else the
@@ -64,6 +72,7 @@ from rclpy.node import Node
 from rclpy.qos import HistoryPolicy, QoSProfile
 from rclpy.serialization import deserialize_message
 from rclpy.subscription import Subscription
+from std_msgs.msg import Header
 
 from afti_fcs import __version__
 from afti_fcs.core.errors import ConfigError, MessageError
@@ -80,7 +89,7 @@ from afti_fcs.recording.writer import (
 )
 from afti_fcs.wire import topics
 from afti_fcs.wire.lockstep import read_tick
-from afti_fcs.wire.messages import cdr_stamp_ns
+from afti_fcs.wire.messages import cdr_stamp_ns, header
 from afti_fcs.wire.parameters import declare
 from afti_fcs.wire.records import EventKind, FailureEvent, GainSet, Ready, RunEvent, RunMetadata
 from afti_fcs.wire.sender_check import UNNAMED_WAIT_S, Admission, SenderCheck, graph_publishers
@@ -88,11 +97,14 @@ from afti_fcs.wire.sender_identified import SenderIdentifiedSubscription, TakenI
 from afti_fcs.wire.startup import console_script
 
 CLOCK_TOPIC = topics.CLOCK_NAME
-DEFAULT_TOPICS = list(topics.RECORDED_TOPIC_NAMES)
+DEFAULT_TOPICS = [name for name in topics.RECORDED_TOPIC_NAMES if name != topics.RECORDER_PROGRESS.name]
+"""Every topic of the graph but the recorder's own word to the plant on how far it got (no flight in it)."""
 _KNOWN = {t.name: t for t in topics.AFTI_TOPICS}
 _KNOWN_TYPES = {CLOCK_TOPIC: topics.CLOCK_TYPE}
 _SIM_CLOCK_TOPICS = (topics.MEASUREMENT.name, CLOCK_TOPIC)
 """Topics whose stamp is the sample instant t_k; the first of them recorded is the recorder's simulated clock."""
+PROGRESS_PERIOD_NS = 500_000_000
+"""Simulated time between two progress messages: 25 samples at T = 0.02 s, well inside the plant's lead."""
 _DECODED = (topics.GAINS.name, topics.FAILURE.name, topics.EVENTS.name, topics.TICK.name)
 """Topics the recorder reads for the run metadata (rare messages, or only the first one)."""
 
@@ -179,6 +191,10 @@ class RecorderNode(Node):
         if unrecorded:
             raise ConfigError(f"parameter 'await_topics': {', '.join(unrecorded)} not among the recorded afti topics")
         self.ready_pub = self.create_publisher(DiagnosticArray, topics.READY.relative, topics.READY.qos)
+        self.progress_pub = self.create_publisher(
+            Header, topics.RECORDER_PROGRESS.relative, topics.RECORDER_PROGRESS.qos
+        )
+        self._progress_ns: int | None = None  # the sample instant said last on /afti/recorder/progress
         self._ready_timer = self.create_timer(0.02, self._announce_ready_when_matched,
                                               clock=Clock(clock_type=ClockType.STEADY_TIME))  # fmt: skip
         # Wall time (steady), not the node's clock: with use_sim_time a sim-time timer stops with /clock,
@@ -192,6 +208,19 @@ class RecorderNode(Node):
             return
         self._ready_timer.cancel()
         self.ready_pub.publish(Ready(self.get_name(), tuple(self._await)).to_msg(time.time_ns()))
+        if self._sim_clock_topic is not None:  # else it could not say how far it got, and must not hold the run
+            self._progress_ns = 0
+            self.progress_pub.publish(header(0, topics.RECORDER_PROGRESS.frame_id))
+
+    def _report_progress(self) -> None:
+        """Say the newest sample instant taken, 0.5 s of flight after the last word (or time went back)."""
+        sim_ns, said_ns = self._sim_ns, self._progress_ns
+        if sim_ns is None or self._finishing:
+            return
+        if said_ns is not None and 0 <= sim_ns - said_ns < PROGRESS_PERIOD_NS:
+            return
+        self._progress_ns = sim_ns
+        self.progress_pub.publish(header(sim_ns, topics.RECORDER_PROGRESS.frame_id))
 
     def _subscribe(self, name: str, type_name: str, qos: QoSProfile) -> None:
         self._types[name] = type_name
@@ -264,6 +293,7 @@ class RecorderNode(Node):
                 for data, info in taken:
                     took = True
                     self._on_message(name, data, info)
+            self._report_progress()
             if not took:
                 return
 

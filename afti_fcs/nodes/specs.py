@@ -104,7 +104,8 @@ REALTIME_PRIORITY = ParameterSpec(
     "realtime_priority", P.INTEGER, 0,
     "SCHED_FIFO priority of every thread of the node (1-98; 0: the normal scheduler); needs root or "
     "CAP_SYS_NICE, else a warning and the normal scheduler; in real time it keeps the frame, in lockstep it "
-    "speeds the run (the loop's two ends no longer wait behind the recorder and the other nodes)",
+    "speeds the run (the loop's two ends no longer wait behind the recorder and the other nodes; the recorder "
+    "then takes its messages later, and the plant waits once it is lockstep_recorder_lead_samples behind)",
     low=0, high=98,
 )  # fmt: skip
 COMMON = (USE_SIM_TIME, MODE, EXECUTOR, SAMPLING_TIME, REALTIME_PRIORITY)
@@ -257,6 +258,17 @@ PLANT = NodeParameters(
                       "lockstep: every this many samples wait until all readers acknowledged (0: never); bounds how "
                       "far a slow recorder falls behind the 1000-sample history; each wait costs a Fast DDS "
                       "heartbeat (~2.5 s)", low=0),
+        ParameterSpec("lockstep_recorder_lead_samples", P.INTEGER, 500,
+                      "lockstep: stay at most this many samples ahead of what the recorder says it has taken "
+                      "(/afti/recorder/progress), so a recorder held off the CPU (the loop on SCHED_FIFO, a stop) "
+                      "falls behind by less than its history_depth (1000) instead of losing what overflows it; "
+                      "0: the recorder does not pace the run", low=0, high=100000),
+        ParameterSpec("lockstep_recorder_wait_s", P.DOUBLE, 30.0,
+                      "lockstep: wall time a recorder may keep the run waiting before it is no longer waited for "
+                      "(a warning; until it speaks again); longer than lockstep_wait_s because a recorder that was "
+                      "held off the CPU may have missed messages that its DDS reader recovers only at the "
+                      "writer's next heartbeat (about 3 s; measured: 5 s of waiting after a 3 s stop)",
+                      unit="s", low=0.01),
         USE_FAILURE_INJECTOR, COMPUTATION_DELAY,
         ParameterSpec("turbulence", P.STRING, "none",
                       "Dryden turbulence (MIL-F-8785C, config/disturbances.yaml): none, light, moderate or severe",
@@ -405,7 +417,7 @@ RECORDER = NodeParameters(
     (
         USE_SIM_TIME,
         ParameterSpec("output_path", P.STRING, "", "MCAP file to write ('': afti_<date>_<time>.mcap here)"),
-        ParameterSpec("topics", P.STRING_ARRAY, Derived("every afti topic and /clock"),
+        ParameterSpec("topics", P.STRING_ARRAY, Derived("every afti topic but /afti/recorder/progress, and /clock"),
                       "topics to record (absolute names; the graph's own, /afti/..., in the recorder's namespace)"),
         ParameterSpec("await_topics", P.STRING_ARRAY, Derived("none"),
                       "topics (of those recorded) that must each have a matched publisher before the recorder says "

@@ -224,6 +224,9 @@ class Held(Enum):
 HELD = Held.HELD
 """Join value standing for "no (valid) message came: use what is held"."""
 
+PACER = "recorder"
+"""What :class:`LockstepScheduler` calls its pacer when it says the run waits for it or gave up on it."""
+
 Released = list[tuple[int, dict[str, Any]]]
 """Samples a join released, in order: (sample index k, {stream: value})."""
 
@@ -239,6 +242,14 @@ class LockstepScheduler:
     a controller goes on inside that loop (never recursing sample by sample);
     any message from the peer (:meth:`feed`) un-silences it. The run ends
     after sample ``final_index`` is stepped.
+
+    A pacer (the recorder: ``lead`` > 0) says which sample it has taken last
+    (:meth:`pace`); once it has spoken, sample k is published only when k is
+    at most ``lead`` samples past that, so a consumer held off the CPU falls
+    behind by no more than ``lead`` samples (less than its history holds)
+    instead of losing what overflows it. A pacer that lets the run wait
+    ``lead_wait_s`` is declared silent (:data:`PACER`, to ``on_silent``) and
+    no longer waited for, until it speaks again.
 
     Parameters
     ----------
@@ -259,6 +270,10 @@ class LockstepScheduler:
         Told which streams are declared silent at sample k, before they are fed HELD.
     monotonic : callable () -> float, optional
         The wall clock (s); ``time.monotonic`` unless a test controls time.
+    lead : int, optional
+        Samples the run may be ahead of its pacer (0: no pacer).
+    lead_wait_s : float, optional
+        Wall time (s) the run waits for its pacer before declaring it silent.
     """
 
     def __init__(
@@ -271,9 +286,13 @@ class LockstepScheduler:
         step: Callable[[int, dict[str, Any], bool], bool],
         on_silent: Callable[[int, list[str]], None] | None = None,
         monotonic: Callable[[], float] = time.monotonic,
+        lead: int = 0,
+        lead_wait_s: float = 30.0,
     ) -> None:
         if final_index < 0:
             raise ValueError(f"final_index must be >= 0, found {final_index}")
+        if lead < 0:
+            raise ValueError(f"lead must be >= 0 samples, found {lead}")
         self.join = SampleJoin(streams)
         self.final_index = int(final_index)
         self.wait_s = float(wait_s)
@@ -289,6 +308,12 @@ class LockstepScheduler:
         self.done = False
         """True once the final sample was stepped or a step stopped the run."""
         self._published_at = monotonic()
+        self.lead = int(lead)
+        self.lead_wait_s = float(lead_wait_s)
+        self.paced_to: int | None = None
+        """The sample the pacer said it has taken last (None: it has not spoken)."""
+        self.pacer_silent = False
+        self._paused_at: float | None = None  # when the run began to wait for its pacer
 
     @property
     def streams(self) -> tuple[str, ...]:
@@ -313,13 +338,45 @@ class LockstepScheduler:
         if self.started and not self.done:
             self._run(self.join.add(stream, k, value))
 
+    def pace(self, k: int) -> None:
+        """The pacer has taken sample ``k`` (and those before it): publish on if the run waited for it."""
+        self.paced_to = k if self.paced_to is None else max(self.paced_to, int(k))
+        self.pacer_silent = False
+        if self._paused_at is not None and not self._waits_for_pacer():
+            self._paused_at = None
+            self._run(self._publish())
+
+    @property
+    def paused(self) -> bool:
+        """The run waits for its pacer to take more (sample k is not published yet)."""
+        return self._paused_at is not None
+
+    def _waits_for_pacer(self) -> bool:
+        """Sample k would be more than ``lead`` past what a pacer that has spoken has taken."""
+        return (
+            self.lead > 0 and self.paced_to is not None and not self.pacer_silent and self.k > self.paced_to + self.lead
+        )
+
     def watchdog(self) -> list[str]:
         """Declare silent the streams that have not answered sample k within ``wait_s``; return them.
 
         Call it periodically (the plant: every 50 ms of wall time). The wait
-        counts from the publication of the sample now awaited.
+        counts from the publication of the sample now awaited, or, for
+        ``lead_wait_s``, from when the run began to wait for its pacer (then
+        :data:`PACER` is declared).
         """
-        if not self.started or self.done or self._monotonic() - self._published_at < self.wait_s:
+        if not self.started or self.done:
+            return []
+        if self._paused_at is not None:
+            if self._monotonic() - self._paused_at < self.lead_wait_s:
+                return []
+            if self._on_silent is not None:
+                self._on_silent(self.k, [PACER])
+            self.pacer_silent = True
+            self._paused_at = None
+            self._run(self._publish())
+            return [PACER]
+        if self._monotonic() - self._published_at < self.wait_s:
             return []
         missing = self.join.waiting_for()
         if not missing:
@@ -334,8 +391,8 @@ class LockstepScheduler:
         return missing
 
     def waiting_for(self) -> list[str]:
-        """The streams still missing for the awaited sample."""
-        return self.join.waiting_for()
+        """The streams still missing for the awaited sample (:data:`PACER` while the run waits for it)."""
+        return [PACER] if self.paused else self.join.waiting_for()
 
     def _publish(self) -> Released:
         """Publish sample k; feed the silent streams HELD for it; return the samples now complete."""
@@ -357,4 +414,7 @@ class LockstepScheduler:
                 if last or not go_on:
                     self.done = True
                     return
+            if self._waits_for_pacer():
+                self._paused_at = self._monotonic()
+                return
             released = self._publish()

@@ -292,6 +292,13 @@ READY = Topic(
     "so no input is still being discovered at t = 0",
     frame_id="afti_node_ready",
 )  # fmt: skip
+RECORDER_PROGRESS = Topic(
+    "/afti/recorder/progress", HEADER, LATCHED_QOS, RECORDER_NODE,
+    "lockstep: the newest sample instant the recorder has taken (stamp; 0 before the first), every 0.5 s of "
+    "flight; the plant stays at most lockstep_recorder_lead_samples ahead of it, so a recorder held off the "
+    "CPU never loses what overflows its history; not recorded by default",
+    frame_id="afti_recorder_progress",
+)  # fmt: skip
 DIAGNOSTICS = Topic(
     "/diagnostics", DIAGNOSTIC_ARRAY, DIAGNOSTICS_QOS, "all",
     "1 Hz node status (diagnostic_msgs convention): rates, rejections, timeouts, timing, garbage-collector "
@@ -327,7 +334,8 @@ BLEND_NAMES: tuple[str, ...] = ("stick", "lowpassed", "washedout")
 AFTI_TOPICS: tuple[Topic, ...] = (
     MEASUREMENT, STATE, SURFACES, SURFACE_SENSORS, ACTUATOR_COMMAND, APPLIED_COMMAND, REFERENCE, ERROR, INTEGRATOR,
     TIMING,
-    GAINS, FAILURE, FAILURE_STATUS, DETECTION, FDI_STATUS, EVIDENCE, EVENTS, TICK, RUN_START, READY, DIAGNOSTICS,
+    GAINS, FAILURE, FAILURE_STATUS, DETECTION, FDI_STATUS, EVIDENCE, EVENTS, TICK, RUN_START, READY,
+    RECORDER_PROGRESS, DIAGNOSTICS,
     STICK, STICK_BLEND,
 )  # fmt: skip
 """Every topic of the graph (the recorder's default list; /clock is added in lockstep)."""

@@ -6,13 +6,16 @@ Each run is the node graph plus recorder_node, flown and stopped by
 
 from __future__ import annotations
 
+import signal
+import time
+
 import numpy as np
 import pytest
-from support.process import PARAMS
+from support.process import PARAMS, wait_for
 from support.recordings import frames_of, max_relative_difference
 
 from afti_fcs.core.indices import Surface
-from afti_fcs.graph.demo import batch_reference, fly_recorded
+from afti_fcs.graph.demo import STOP_ORDER, batch_reference, check_exits, fly_recorded, recorded_graph
 from afti_fcs.recording.reader import open_recording
 from afti_fcs.recording.runs import load_run
 from afti_fcs.reports.comparison import differences
@@ -75,6 +78,36 @@ def test_twenty_second_lockstep_run_is_recorded_without_loss(tmp_path):
     assert frames.keys() >= {t.name for t in (*PER_SAMPLE, topics.FAILURE_STATUS)}
     for name, seen in frames.items():
         assert seen == {_frame(name)}, name
+
+
+def test_a_recorder_held_off_the_cpu_paces_the_lockstep_run_and_loses_nothing(tmp_path):
+    # A recorder that falls behind (here stopped for 3 s, as a SCHED_FIFO loop on both cores or a stalled disk
+    # would hold it) used to lose what overflowed its 1000-sample history while the plant flew on: a 60 s run
+    # with the plant and controller on SCHED_FIFO recorded 2703 of 3001 measurements, and said nothing. The
+    # plant now stays at most lockstep_recorder_lead_samples (500) ahead of what the recorder says it took.
+    params = PARAMS / "cases" / "0.9M_g_command_healthy.yaml"
+    mcap, logs = tmp_path / "run.mcap", tmp_path / "logs"
+    graph = recorded_graph(params, mcap, logs, overrides={"plant_node": {"duration_s": "60.0"}})
+    graph.start()
+    try:
+        plant_log = logs / "plant_node.log"
+        wait_for(lambda: plant_log.exists() and "event run_start" in plant_log.read_text(), 90.0, "the run start",
+                 process=graph.processes["plant_node"])  # fmt: skip
+        time.sleep(0.2)
+        recorder = graph.processes["recorder_node"]
+        recorder.send_signal(signal.SIGSTOP)
+        try:
+            time.sleep(3.0)  # under lockstep_recorder_wait_s (30 s): a stopped recorder is waited for
+        finally:
+            recorder.send_signal(signal.SIGCONT)
+        rc = graph.wait("plant_node", 120.0)
+    finally:
+        exits = graph.stop(order=[n for n in STOP_ORDER if n in graph.processes])
+    check_exits(exits, rc, 120.0, logs)
+    counts = open_recording(mcap).counts()
+    for topic in PER_SAMPLE:
+        assert counts.get(topic.name) == 3001, topic.name
+    assert "without waiting for it" not in plant_log.read_text(), "the plant never gave up on the recorder"
 
 
 def test_recorded_lockstep_failure_run_matches_the_batch_reference(tmp_path):

@@ -508,6 +508,44 @@ def test_lockstep_sigkill_loses_at_most_a_flush_period_of_flight(tmp_path, make_
         assert sum(1 for _ in reader.messages()) == len(rec.messages)
 
 
+def test_the_recorder_says_how_far_it_has_taken_the_run(tmp_path, ros_env, make_probe, processes):
+    # What paces a lockstep plant (lockstep_recorder_lead_samples): t = 0 once ready, then the newest
+    # measurement stamp taken, every 0.5 s of flight (25 samples) or more, and where it stopped.
+    rec = _start_recorder(ros_env, tmp_path, tmp_path / "paced.mcap", mode="lockstep")
+    processes.append(rec)
+    listener = make_probe("test_progress_listener", subscribe=[topics.RECORDER_PROGRESS])
+    pubs, _probes = _stand_ins(make_probe, (topics.MEASUREMENT,))
+    wait_for(lambda: matched(*pubs.values()), 20.0, "the recorder to subscribe", process=rec)
+    wait_for(lambda: listener.count(topics.RECORDER_PROGRESS) >= 1, 20.0, "the recorder to say it is ready")
+    for k in range(61):  # t = 0 ... 1.2 s
+        pubs[topics.MEASUREMENT.name].publish(joint_state(k * 20_000_000, MEASUREMENT_NAMES, [0.0] * 14))
+        time.sleep(0.002)
+    _acked(pubs)
+    last = lambda: stamp_ns(listener.got(topics.RECORDER_PROGRESS)[-1].stamp)  # noqa: E731
+    wait_for(lambda: last() > 1_200_000_000 - 500_000_000, 20.0, lambda: f"progress past 0.7 s (at {last()} ns)")
+    said = [stamp_ns(m.stamp) for m in listener.got(topics.RECORDER_PROGRESS)]
+    assert said[0] == 0
+    assert all(b - a >= 500_000_000 for a, b in zip(said, said[1:])), said
+    assert all(s % 20_000_000 == 0 and s <= 1_200_000_000 for s in said), said  # sample instants it took
+    assert {m.frame_id for m in listener.got(topics.RECORDER_PROGRESS)} == {topics.RECORDER_PROGRESS.frame_id}
+    rc, err = _stop(rec, signal.SIGINT)
+    assert rc == 0, err
+
+
+def test_a_recorder_that_records_no_sample_instant_says_no_progress(tmp_path, ros_env, make_probe, processes):
+    # Without /afti/measurement or /clock it cannot say how far it got, so it must not hold a lockstep run.
+    rec = _start_recorder(
+        ros_env, tmp_path, tmp_path / "events.mcap", mode="lockstep", topics=json.dumps([topics.EVENTS.name])
+    )
+    processes.append(rec)
+    listener = make_probe("test_progress_listener", subscribe=[topics.RECORDER_PROGRESS, topics.READY])
+    wait_for(lambda: listener.count(topics.READY) >= 1, 20.0, "the recorder to say it is ready", process=rec)
+    time.sleep(0.5)
+    assert listener.count(topics.RECORDER_PROGRESS) == 0
+    rc, err = _stop(rec, signal.SIGINT)
+    assert rc == 0, err
+
+
 def test_stopped_run_is_recorded_as_incomplete(tmp_path, capsys, ros_env, make_probe, processes):
     # a run stopped by Ctrl-C after 47 of 301 samples: the file is finished, its metadata says the run is not
     path = tmp_path / "stopped.mcap"

@@ -9,9 +9,10 @@ from __future__ import annotations
 
 import pytest
 
-from afti_fcs.wire.lockstep import HELD, LockstepScheduler
+from afti_fcs.wire.lockstep import HELD, PACER, LockstepScheduler
 
 WAIT_S = 0.2  # lockstep_wait_s of the silent-controller process test
+LEAD_WAIT_S = 1.0  # lockstep_recorder_wait_s, longer than WAIT_S as the plant's is
 
 
 class FakeClock:
@@ -46,7 +47,9 @@ class FakePlant:
         return [k for k, _, _ in self.steps]
 
 
-def _scheduler(plant: FakePlant, clock: FakeClock, *, final_index: int = 10, streams=("command", "failure_status")):
+def _scheduler(
+    plant: FakePlant, clock: FakeClock, *, final_index: int = 10, streams=("command", "failure_status"), lead: int = 0
+):
     return LockstepScheduler(
         streams,
         final_index=final_index,
@@ -55,7 +58,14 @@ def _scheduler(plant: FakePlant, clock: FakeClock, *, final_index: int = 10, str
         step=plant.step,
         on_silent=plant.on_silent,
         monotonic=clock,
+        lead=lead,
+        lead_wait_s=LEAD_WAIT_S,
     )
+
+
+def _answer(sched: LockstepScheduler, k: int) -> None:
+    """The controller's command for sample k (the scheduler's only stream in the pacing tests)."""
+    sched.feed("command", k, f"c{k}")
 
 
 @pytest.fixture
@@ -242,3 +252,82 @@ def test_unknown_stream_is_refused(clock):
     sched.start()
     with pytest.raises(KeyError, match="unknown lockstep stream 'reference'"):
         sched.feed("reference", 0, "v0")
+
+
+# -- pacing by the recorder -------------------------------------------------------------------------
+
+
+def test_a_pacer_that_has_not_spoken_does_not_hold_the_run(clock):
+    """No recorder in the graph (or an older one): the loop alone paces the run."""
+    plant = FakePlant()
+    sched = _scheduler(plant, clock, streams=("command",), lead=3)
+    sched.start()
+    for k in range(8):
+        _answer(sched, k)
+    assert plant.published == list(range(9))
+    assert not sched.paused
+
+
+def test_the_run_stays_at_most_lead_samples_ahead_of_its_pacer(clock):
+    plant = FakePlant()
+    sched = _scheduler(plant, clock, streams=("command",), lead=3)
+    sched.start()
+    sched.pace(0)  # the recorder is ready (it says t = 0)
+    for k in range(3):
+        _answer(sched, k)
+    assert plant.published == [0, 1, 2, 3]  # sample 3 = 0 + lead
+    _answer(sched, 3)
+    assert plant.stepped == [0, 1, 2, 3]
+    assert plant.published == [0, 1, 2, 3]  # sample 4 waits for the recorder: stepped, not published
+    assert sched.paused and sched.waiting_for() == [PACER]
+    sched.pace(1)
+    assert plant.published == [0, 1, 2, 3, 4]
+    assert not sched.paused
+    sched.pace(7)
+    for k in range(4, 10):
+        _answer(sched, k)
+    assert plant.published == list(range(11))  # 7 + lead = 10 = the final sample
+    _answer(sched, 10)
+    assert sched.done and plant.stepped == list(range(11))
+
+
+def test_the_controller_is_not_declared_silent_while_the_run_waits_for_the_recorder(clock):
+    plant = FakePlant()
+    sched = _scheduler(plant, clock, streams=("command",), lead=1)
+    sched.start()
+    sched.pace(0)
+    _answer(sched, 0)
+    _answer(sched, 1)
+    assert sched.paused
+    clock.now_s += 0.99 * LEAD_WAIT_S  # far past WAIT_S, since sample 1's publication
+    assert sched.watchdog() == []
+    assert plant.silenced == [] and sched.silent == set()
+    assert plant.published == [0, 1]
+
+
+def test_a_pacer_that_holds_the_run_lead_wait_s_is_given_up_until_it_speaks_again(clock):
+    plant = FakePlant()
+    sched = _scheduler(plant, clock, streams=("command",), lead=1, final_index=20)
+    sched.start()
+    sched.pace(0)
+    _answer(sched, 0)
+    _answer(sched, 1)
+    assert sched.paused
+    clock.now_s += 1.01 * LEAD_WAIT_S
+    assert sched.watchdog() == [PACER]
+    assert plant.silenced == [(2, [PACER])]
+    assert plant.published == [0, 1, 2] and not sched.paused
+    for k in range(2, 6):
+        _answer(sched, k)
+    assert plant.published == list(range(7))  # not waited for: 6 > 0 + lead
+    sched.pace(5)  # it speaks again: waited for again
+    _answer(sched, 6)
+    assert plant.published == list(range(7))  # sample 7 > 5 + lead
+    assert sched.paused
+    sched.pace(6)
+    assert plant.published == list(range(8))
+
+
+def test_lead_must_not_be_negative():
+    with pytest.raises(ValueError, match="lead must be >= 0 samples"):
+        LockstepScheduler(("command",), final_index=1, wait_s=1.0, publish=print, step=print, lead=-1)

@@ -35,6 +35,8 @@
     startup_timeout_s: 60.0
     wait_for_nodes: [controller_node, command_node, failure_injector_node]
     lockstep_ack_every: 0
+    lockstep_recorder_lead_samples: 500
+    lockstep_recorder_wait_s: 30.0
     use_failure_injector: true
     computation_delay_s: 0.02
     turbulence: none
