@@ -138,6 +138,7 @@ GATE_NAMES = GateNames(
     tick_nodes=topics.TICK_NODES,
     recorder=topics.RECORDER_NODE,
     announcing=(topics.FDI_NODE,),
+    progress=topics.RECORDER_PROGRESS.name,
 )
 
 
@@ -294,6 +295,8 @@ class PlantNode(AftiNode):
         if self.mode is Mode.LOCKSTEP and self.use_injector:
             streams.append("failure_status")
             self.status_sub = self.subscribe(topics.FAILURE_STATUS, self._on_failure_status)
+        # At least a /clock spacing: a recorder of /clock alone knows the time only that often.
+        paced_lead = max(self.recorder_lead, self.clock_samples) if self.recorder_lead else 0
         self.lockstep = LockstepScheduler(
             streams,
             final_index=self.n_samples or 0,
@@ -301,11 +304,12 @@ class PlantNode(AftiNode):
             publish=self._publish_sample,
             step=self._lockstep_step,
             on_silent=self._on_silent,
-            lead=self.recorder_lead if self.mode is Mode.LOCKSTEP else 0,
+            lead=paced_lead if self.mode is Mode.LOCKSTEP else 0,
             lead_wait_s=self.recorder_wait_s,
         )
+        self.progress_sub = None
         if self.lockstep.lead:
-            self.subscribe(topics.RECORDER_PROGRESS, self._on_recorder_progress)
+            self.progress_sub = self.subscribe(topics.RECORDER_PROGRESS, self._on_recorder_progress)
         # The tick carries the run's last sample, so the nodes that publish ahead of it stop there.
         self._tick_values = tick_position(self.lockstep.final_index, self.tick_samples)
         self.ready_nodes: set[str] = set()
@@ -314,6 +318,7 @@ class PlantNode(AftiNode):
             self.wait_for_nodes,
             lockstep=self.mode is Mode.LOCKSTEP,
             awaits_failure_status=self.status_sub is not None,
+            paced=self.progress_sub is not None,
             timeout_s=self.startup_timeout_s,
             names=GATE_NAMES,
         )
@@ -342,6 +347,7 @@ class PlantNode(AftiNode):
             command_publishers=self.command_sub.get_publisher_count(),
             tick_subscribers=self.tick_pub.get_subscription_count(),
             failure_status_publishers=0 if self.status_sub is None else self.status_sub.get_publisher_count(),
+            progress_publishers=0 if self.progress_sub is None else self.progress_sub.get_publisher_count(),
         )
 
     def _on_ready(self, msg: DiagnosticArray) -> None:
@@ -667,14 +673,16 @@ class PlantNode(AftiNode):
         return self.context.ok()
 
     def _watchdog(self) -> None:
+        if self.lockstep.paused and self.progress_sub is not None and self.progress_sub.get_publisher_count() == 0:
+            self.lockstep.pacer_gone()  # the recorder exited (a full disk, a crash): nothing to wait for
         self.lockstep.watchdog()
 
     def _on_silent(self, k: int, streams: list[str]) -> None:
         if streams == [PACER]:
             self.get_logger().warning(
-                f"sample {k}: the recorder has said it took sample {self.lockstep.paced_to} and nothing more for "
-                f"{self.recorder_wait_s} s: the run goes on without waiting for it (what overflows its history "
-                "is lost)"
+                f"sample {k}: the recorder has said it took sample {self.lockstep.paced_to} and nothing more "
+                f"(gone, or silent for {self.recorder_wait_s} s): the run goes on without waiting for it (what "
+                "overflows its history is lost)"
             )
             return
         self.get_logger().warning(f"sample {k}: no {', '.join(streams)} after {self.lockstep_wait_s} s")
@@ -868,6 +876,7 @@ class PlantNode(AftiNode):
             values["command_latency_run_max_s"] = self.round_trips.max_s
         if self.mode is Mode.LOCKSTEP:
             values["waiting_for"] = ",".join(self.lockstep.waiting_for())
+            values["recorder_pauses"] = self.lockstep.pauses  # times the run waited for the recorder
         if not self.started:
             return DiagnosticStatus.WARN, f"waiting for {', '.join(self.gate.missing(self._graph_view()))}", values
         if self.timeout.timed_out:

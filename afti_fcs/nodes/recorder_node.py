@@ -45,7 +45,8 @@ exit status 1; the other nodes fly on.
 
 Pacing: the recorder says on /afti/recorder/progress which sample instant it
 has taken last (the newest /afti/measurement stamp; 0 when it says it is
-ready), every 0.5 s of flight. A lockstep plant stays at most
+ready), every 0.5 s of flight, or after 20 ms of wall time when it is newer
+(a run waiting for the recorder waits no longer for its word). A lockstep plant stays at most
 ``lockstep_recorder_lead_samples`` (500) ahead of it, so the recorder falls
 behind by less than its ``history_depth`` (1000) however long it is held off
 the CPU, up to the plant's ``lockstep_recorder_wait_s``; a lockstep run is otherwise
@@ -104,7 +105,11 @@ _KNOWN_TYPES = {CLOCK_TOPIC: topics.CLOCK_TYPE}
 _SIM_CLOCK_TOPICS = (topics.MEASUREMENT.name, CLOCK_TOPIC)
 """Topics whose stamp is the sample instant t_k; the first of them recorded is the recorder's simulated clock."""
 PROGRESS_PERIOD_NS = 500_000_000
-"""Simulated time between two progress messages: 25 samples at T = 0.02 s, well inside the plant's lead."""
+"""Simulated time between two progress messages while the run flies: 25 samples at T = 0.02 s, well inside
+the plant's lead (500)."""
+PROGRESS_WALL_S = 0.02
+"""Wall time after which any newer instant is said anyway: a run paced by the recorder (a lead shorter than
+PROGRESS_PERIOD_NS, a recorder catching up) waits no longer than this for its word."""
 _DECODED = (topics.GAINS.name, topics.FAILURE.name, topics.EVENTS.name, topics.TICK.name)
 """Topics the recorder reads for the run metadata (rare messages, or only the first one)."""
 
@@ -195,6 +200,7 @@ class RecorderNode(Node):
             Header, topics.RECORDER_PROGRESS.relative, topics.RECORDER_PROGRESS.qos
         )
         self._progress_ns: int | None = None  # the sample instant said last on /afti/recorder/progress
+        self._progress_said_s = 0.0  # when (monotonic s)
         self._ready_timer = self.create_timer(0.02, self._announce_ready_when_matched,
                                               clock=Clock(clock_type=ClockType.STEADY_TIME))  # fmt: skip
         # Wall time (steady), not the node's clock: with use_sim_time a sim-time timer stops with /clock,
@@ -213,14 +219,20 @@ class RecorderNode(Node):
             self.progress_pub.publish(header(0, topics.RECORDER_PROGRESS.frame_id))
 
     def _report_progress(self) -> None:
-        """Say the newest sample instant taken, 0.5 s of flight after the last word (or time went back)."""
+        """Say the newest sample instant taken: 0.5 s of flight after the last word, or 20 ms of wall time."""
         sim_ns, said_ns = self._sim_ns, self._progress_ns
-        if sim_ns is None or self._finishing:
+        writer = self._writer
+        if sim_ns is None or sim_ns == said_ns or self._finishing or writer is None or writer.failed:
             return
+        now_s = time.monotonic()
         if said_ns is not None and 0 <= sim_ns - said_ns < PROGRESS_PERIOD_NS:
+            if now_s - self._progress_said_s < PROGRESS_WALL_S:
+                return
+        self._progress_ns, self._progress_said_s = sim_ns, now_s
+        try:
+            self.progress_pub.publish(header(sim_ns, topics.RECORDER_PROGRESS.frame_id))
+        except Exception:  # noqa: BLE001 -- the context is shutting down (a stop, a full disk): nobody waits now
             return
-        self._progress_ns = sim_ns
-        self.progress_pub.publish(header(sim_ns, topics.RECORDER_PROGRESS.frame_id))
 
     def _subscribe(self, name: str, type_name: str, qos: QoSProfile) -> None:
         self._types[name] = type_name
@@ -312,6 +324,7 @@ class RecorderNode(Node):
 
     def _on_timer(self) -> None:
         self._retry_held()
+        self._report_progress()  # what the retry recorded, and the last of a burst the 20 ms rule held back
         if self._pending:
             types = dict(self.get_topic_names_and_types())
             for name in list(self._pending):

@@ -259,13 +259,15 @@ PLANT = NodeParameters(
                       "far a slow recorder falls behind the 1000-sample history; each wait costs a Fast DDS "
                       "heartbeat (~2.5 s)", low=0),
         ParameterSpec("lockstep_recorder_lead_samples", P.INTEGER, 500,
-                      "lockstep: stay at most this many samples ahead of what the recorder says it has taken "
-                      "(/afti/recorder/progress), so a recorder held off the CPU (the loop on SCHED_FIFO, a stop) "
-                      "falls behind by less than its history_depth (1000) instead of losing what overflows it; "
-                      "0: the recorder does not pace the run", low=0, high=100000),
+                      "lockstep: stay at most this many samples (and at least lockstep_clock_samples) ahead of "
+                      "what the recorder says it has taken (/afti/recorder/progress), so a recorder held off the "
+                      "CPU (the loop on SCHED_FIFO, a stop) falls behind by this plus what it had not said yet "
+                      "(under 0.5 s of flight), not more than its history_depth (1000), instead of losing what "
+                      "overflows it; 0: the recorder does not pace the run", low=0, high=900),
         ParameterSpec("lockstep_recorder_wait_s", P.DOUBLE, 30.0,
                       "lockstep: wall time a recorder may keep the run waiting before it is no longer waited for "
-                      "(a warning; until it speaks again); longer than lockstep_wait_s because a recorder that was "
+                      "(a warning; until it speaks again; at once if it is gone); longer than lockstep_wait_s "
+                      "because a recorder that was "
                       "held off the CPU may have missed messages that its DDS reader recovers only at the "
                       "writer's next heartbeat (about 3 s; measured: 5 s of waiting after a 3 s stop)",
                       unit="s", low=0.01),

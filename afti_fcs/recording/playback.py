@@ -36,7 +36,7 @@ LOOP_INPUTS: tuple[str, ...] = (
     topics.MEASUREMENT.name, topics.SURFACE_SENSORS.name, topics.ACTUATOR_COMMAND.name,
     topics.APPLIED_COMMAND.name, topics.REFERENCE.name,
     topics.FAILURE.name, topics.FAILURE_STATUS.name, topics.TICK.name, topics.RUN_START.name, topics.READY.name,
-    topics.DETECTION.name, topics.FDI_STATUS.name, topics.CLOCK_NAME,
+    topics.DETECTION.name, topics.FDI_STATUS.name, topics.RECORDER_PROGRESS.name, topics.CLOCK_NAME,
 )  # fmt: skip
 """Topics the loop's nodes act on: playing one of them into a live graph would steer the run."""
 LOOP_NODES: frozenset[str] = frozenset({*topics.CONTROL_NODES, topics.FDI_NODE, topics.STICK_NODE})

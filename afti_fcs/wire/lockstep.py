@@ -248,8 +248,10 @@ class LockstepScheduler:
     at most ``lead`` samples past that, so a consumer held off the CPU falls
     behind by no more than ``lead`` samples (less than its history holds)
     instead of losing what overflows it. A pacer that lets the run wait
-    ``lead_wait_s`` is declared silent (:data:`PACER`, to ``on_silent``) and
-    no longer waited for, until it speaks again.
+    ``lead_wait_s``, or is gone (:meth:`pacer_gone`), is declared silent
+    (:data:`PACER`, to ``on_silent``) and no longer waited for, until it
+    speaks again. What comes while a sample is held back waits for its
+    publication: no sample steps before it is published.
 
     Parameters
     ----------
@@ -313,7 +315,10 @@ class LockstepScheduler:
         self.paced_to: int | None = None
         """The sample the pacer said it has taken last (None: it has not spoken)."""
         self.pacer_silent = False
+        self.pauses = 0
+        """Times the run waited for its pacer."""
         self._paused_at: float | None = None  # when the run began to wait for its pacer
+        self._early: list[tuple[str, int, Any]] = []  # what came while sample k was held back unpublished
 
     @property
     def streams(self) -> tuple[str, ...]:
@@ -335,7 +340,9 @@ class LockstepScheduler:
         ignored (a transient_local re-delivery).
         """
         self.silent.discard(stream)
-        if self.started and not self.done:
+        if self._paused_at is not None:
+            self._early.append((stream, k, value))  # no sample steps before it is published: kept for then
+        elif self.started and not self.done:
             self._run(self.join.add(stream, k, value))
 
     def pace(self, k: int) -> None:
@@ -343,8 +350,27 @@ class LockstepScheduler:
         self.paced_to = k if self.paced_to is None else max(self.paced_to, int(k))
         self.pacer_silent = False
         if self._paused_at is not None and not self._waits_for_pacer():
-            self._paused_at = None
-            self._run(self._publish())
+            self._resume()
+
+    def pacer_gone(self) -> None:
+        """The pacer is gone (its process exited): if the run waits for it, declare it silent now."""
+        if self._paused_at is not None:
+            self._give_up_pacer()
+
+    def _give_up_pacer(self) -> None:
+        if self._on_silent is not None:
+            self._on_silent(self.k, [PACER])
+        self.pacer_silent = True
+        self._resume()
+
+    def _resume(self) -> None:
+        """Publish the sample held back for the pacer, hand the join what came meanwhile, and run on."""
+        self._paused_at = None
+        early, self._early = self._early, []
+        released = self._publish()
+        for stream, k, value in early:
+            released += self.join.add(stream, k, value)
+        self._run(released)
 
     @property
     def paused(self) -> bool:
@@ -370,11 +396,7 @@ class LockstepScheduler:
         if self._paused_at is not None:
             if self._monotonic() - self._paused_at < self.lead_wait_s:
                 return []
-            if self._on_silent is not None:
-                self._on_silent(self.k, [PACER])
-            self.pacer_silent = True
-            self._paused_at = None
-            self._run(self._publish())
+            self._give_up_pacer()
             return [PACER]
         if self._monotonic() - self._published_at < self.wait_s:
             return []
@@ -416,5 +438,6 @@ class LockstepScheduler:
                     return
             if self._waits_for_pacer():
                 self._paused_at = self._monotonic()
+                self.pauses += 1
                 return
             released = self._publish()

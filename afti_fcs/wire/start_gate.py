@@ -38,6 +38,8 @@ class GateNames:
     announcing : tuple of str
         Other nodes that say on /afti/ready that their inputs are matched (the detector),
         awaited when the plant waits for them.
+    progress : str
+        The recorder's progress topic, whose publisher a lockstep run paced by the recorder awaits ('': none).
     """
 
     measurement: str
@@ -49,6 +51,7 @@ class GateNames:
     tick_nodes: tuple[str, ...]
     recorder: str = ""
     announcing: tuple[str, ...] = ()
+    progress: str = ""
 
 
 @dataclass(frozen=True)
@@ -69,6 +72,8 @@ class GraphView:
         Subscriptions matched to the plant's lockstep tick publisher.
     failure_status_publishers : int
         Publishers matched to the plant's failure-status subscription (0 without one).
+    progress_publishers : int
+        Publishers matched to the plant's subscription to the recorder's progress (0 without one).
     """
 
     nodes: frozenset[str]
@@ -77,6 +82,7 @@ class GraphView:
     command_publishers: int = 0
     tick_subscribers: int = 0
     failure_status_publishers: int = 0
+    progress_publishers: int = 0
 
 
 @dataclass(frozen=True)
@@ -117,6 +123,9 @@ class StartGate:
     awaits_failure_status : bool
         The plant subscribes to the failure injector's per-sample status and
         needs its publisher (lockstep with the injector).
+    paced : bool
+        The recorder paces the run (lockstep, ``lockstep_recorder_lead_samples`` > 0): an awaited
+        recorder's progress publisher must be matched, so its word at t = 0 is heard.
     timeout_s : float
         Wall time (s) from the gate's creation after which a start still
         missing something is given up (the plant's ``startup_timeout_s``).
@@ -132,6 +141,7 @@ class StartGate:
         *,
         lockstep: bool,
         awaits_failure_status: bool,
+        paced: bool = False,
         timeout_s: float,
         names: GateNames,
         monotonic: Callable[[], float] = time.monotonic,
@@ -139,6 +149,7 @@ class StartGate:
         self.wait_for_nodes = tuple(wait_for_nodes)
         self.lockstep = lockstep
         self.awaits_failure_status = awaits_failure_status
+        self.paced = paced
         self.timeout_s = float(timeout_s)
         self.names = names
         self._monotonic = monotonic
@@ -175,6 +186,8 @@ class StartGate:
                 missing.append(f"{names.tick} subscribers")
             if self.awaits_failure_status and view.failure_status_publishers < 1:
                 missing.append(f"{names.failure_status} publisher")
+            if self.paced and names.recorder in self.wait_for_nodes and view.progress_publishers < 1:
+                missing.append(f"{names.progress} publisher")
         return missing
 
     def check(self, view: GraphView) -> StartDecision:

@@ -294,9 +294,10 @@ READY = Topic(
 )  # fmt: skip
 RECORDER_PROGRESS = Topic(
     "/afti/recorder/progress", HEADER, LATCHED_QOS, RECORDER_NODE,
-    "lockstep: the newest sample instant the recorder has taken (stamp; 0 before the first), every 0.5 s of "
-    "flight; the plant stays at most lockstep_recorder_lead_samples ahead of it, so a recorder held off the "
-    "CPU never loses what overflows its history; not recorded by default",
+    "the newest sample instant the recorder has taken (stamp; 0 when it is ready), every 0.5 s of flight or "
+    "20 ms of wall time; a lockstep plant stays at most lockstep_recorder_lead_samples ahead of it, so a "
+    "recorder held off the CPU falls behind by no more than that instead of losing what overflows its "
+    "history; not recorded by default",
     frame_id="afti_recorder_progress",
 )  # fmt: skip
 DIAGNOSTICS = Topic(
@@ -338,13 +339,14 @@ AFTI_TOPICS: tuple[Topic, ...] = (
     RECORDER_PROGRESS, DIAGNOSTICS,
     STICK, STICK_BLEND,
 )  # fmt: skip
-"""Every topic of the graph (the recorder's default list; /clock is added in lockstep)."""
+"""Every topic of the graph (the recorder's default list, but its own /afti/recorder/progress; /clock is added)."""
 
 CLOCK_TYPE = "rosgraph_msgs/msg/Clock"
 """The interface of /clock."""
 
 RECORDED_TOPIC_NAMES: tuple[str, ...] = (*(t.name for t in AFTI_TOPICS), CLOCK_NAME)
-"""Every topic of the graph by name, /clock too: what the recorder records and ``afti-fcs live`` serves."""
+"""Every topic of the graph by name, /clock too: what ``afti-fcs live`` serves, and the recorder records (but its
+own /afti/recorder/progress)."""
 
 TYPE_NAMES: dict[str, str] = {t.name: t.type_name for t in AFTI_TOPICS} | {CLOCK_NAME: CLOCK_TYPE}
 """The interface of each of :data:`RECORDED_TOPIC_NAMES`."""

@@ -104,10 +104,13 @@ def test_a_recorder_held_off_the_cpu_paces_the_lockstep_run_and_loses_nothing(tm
     finally:
         exits = graph.stop(order=[n for n in STOP_ORDER if n in graph.processes])
     check_exits(exits, rc, 120.0, logs)
-    counts = open_recording(mcap).counts()
+    rec = open_recording(mcap)
+    counts = rec.counts()
     for topic in PER_SAMPLE:
         assert counts.get(topic.name) == 3001, topic.name
     assert "without waiting for it" not in plant_log.read_text(), "the plant never gave up on the recorder"
+    plant = [status_values(m) for _r, m in rec.decoded(topics.DIAGNOSTICS.name) if _of(m, topics.PLANT_NODE)]
+    assert int(plant[-1]["recorder_pauses"]) >= 1  # it did wait: the stop held the recorder back
 
 
 def test_recorded_lockstep_failure_run_matches_the_batch_reference(tmp_path):

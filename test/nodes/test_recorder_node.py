@@ -510,7 +510,8 @@ def test_lockstep_sigkill_loses_at_most_a_flush_period_of_flight(tmp_path, make_
 
 def test_the_recorder_says_how_far_it_has_taken_the_run(tmp_path, ros_env, make_probe, processes):
     # What paces a lockstep plant (lockstep_recorder_lead_samples): t = 0 once ready, then the newest
-    # measurement stamp taken, every 0.5 s of flight (25 samples) or more, and where it stopped.
+    # measurement stamp taken, 0.5 s of flight (25 samples) or 20 ms of wall time after the last, and at last
+    # the stamp where the measurements stopped (a run that waits for the recorder waits for that word).
     rec = _start_recorder(ros_env, tmp_path, tmp_path / "paced.mcap", mode="lockstep")
     processes.append(rec)
     listener = make_probe("test_progress_listener", subscribe=[topics.RECORDER_PROGRESS])
@@ -522,11 +523,12 @@ def test_the_recorder_says_how_far_it_has_taken_the_run(tmp_path, ros_env, make_
         time.sleep(0.002)
     _acked(pubs)
     last = lambda: stamp_ns(listener.got(topics.RECORDER_PROGRESS)[-1].stamp)  # noqa: E731
-    wait_for(lambda: last() > 1_200_000_000 - 500_000_000, 20.0, lambda: f"progress past 0.7 s (at {last()} ns)")
+    wait_for(lambda: last() == 1_200_000_000, 20.0, lambda: f"progress to 1.2 s (at {last()} ns)")
     said = [stamp_ns(m.stamp) for m in listener.got(topics.RECORDER_PROGRESS)]
     assert said[0] == 0
-    assert all(b - a >= 500_000_000 for a, b in zip(said, said[1:])), said
+    assert all(b > a for a, b in zip(said, said[1:])), said  # each word newer than the last
     assert all(s % 20_000_000 == 0 and s <= 1_200_000_000 for s in said), said  # sample instants it took
+    assert len(said) <= 1 + 61, said  # at most one word per sample taken
     assert {m.frame_id for m in listener.got(topics.RECORDER_PROGRESS)} == {topics.RECORDER_PROGRESS.frame_id}
     rc, err = _stop(rec, signal.SIGINT)
     assert rc == 0, err

@@ -331,3 +331,36 @@ def test_a_pacer_that_holds_the_run_lead_wait_s_is_given_up_until_it_speaks_agai
 def test_lead_must_not_be_negative():
     with pytest.raises(ValueError, match="lead must be >= 0 samples"):
         LockstepScheduler(("command",), final_index=1, wait_s=1.0, publish=print, step=print, lead=-1)
+
+
+def test_a_pacer_that_is_gone_is_given_up_at_once(clock):
+    """The recorder exited (a full disk, a crash): the run does not wait lead_wait_s for it."""
+    plant = FakePlant()
+    sched = _scheduler(plant, clock, streams=("command",), lead=1)
+    sched.start()
+    sched.pacer_gone()  # not waiting: nothing to give up
+    assert plant.silenced == []
+    sched.pace(0)
+    _answer(sched, 0)
+    _answer(sched, 1)
+    assert sched.paused and sched.pauses == 1
+    sched.pacer_gone()
+    assert plant.silenced == [(2, [PACER])]
+    assert plant.published == [0, 1, 2] and not sched.paused
+
+
+def test_no_sample_steps_before_it_is_published(clock):
+    """A command for the held-back sample (a controller ahead of the plant) waits for the sample's publication."""
+    plant = FakePlant()
+    sched = _scheduler(plant, clock, streams=("command",), lead=1)
+    sched.start()
+    sched.pace(0)
+    _answer(sched, 0)
+    _answer(sched, 1)
+    assert sched.paused and plant.published == [0, 1]
+    _answer(sched, 2)  # sample 2 is not published yet
+    assert plant.stepped == [0, 1]
+    sched.pace(1)
+    assert plant.published == [0, 1, 2]  # published, then stepped with the command that came early
+    assert plant.steps[-1] == (2, {"command": "c2"}, False)
+    assert sched.paused  # sample 3 > 1 + lead

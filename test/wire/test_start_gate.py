@@ -174,3 +174,21 @@ def test_an_awaited_detector_must_say_its_inputs_are_matched():
     # a detector the plant does not wait for is not awaited
     assert StartGate(DEFAULT_WAIT, lockstep=False, awaits_failure_status=False, timeout_s=TIMEOUT_S, names=names,
                      monotonic=FakeClock()).check(_all_up()).go  # fmt: skip
+
+
+def test_a_lockstep_run_paced_by_an_awaited_recorder_waits_for_its_progress_publisher():
+    """Its word at t = 0 (latched) is then heard: a recorder starved from the start still paces the run."""
+    names = replace(NAMES, recorder="recorder_node", progress="/afti/recorder/progress")
+    wait = (*DEFAULT_WAIT, "recorder_node")
+    up = dict(nodes=frozenset({"plant_node", *wait}), measurement_subscribers=2,
+              ready_nodes=frozenset({"controller_node", "recorder_node"}))  # fmt: skip
+
+    def gate(*, paced: bool, lockstep: bool = True, wait_for=wait) -> StartGate:
+        return StartGate(wait_for, lockstep=lockstep, awaits_failure_status=lockstep, paced=paced,
+                         timeout_s=TIMEOUT_S, names=names, monotonic=FakeClock())  # fmt: skip
+
+    assert gate(paced=True).missing(_all_up(**up)) == ["/afti/recorder/progress publisher"]
+    assert gate(paced=True).check(_all_up(**up, progress_publishers=1)).go
+    assert gate(paced=False).check(_all_up(**up)).go  # lockstep_recorder_lead_samples 0
+    assert gate(paced=True, lockstep=False).check(_all_up(**up, failure_status_publishers=0)).go  # real time
+    assert gate(paced=True, wait_for=DEFAULT_WAIT).check(_all_up()).go  # no recorder awaited
