@@ -291,14 +291,20 @@ def test_the_run_stays_at_most_lead_samples_ahead_of_its_pacer(clock):
     assert sched.done and plant.stepped == list(range(11))
 
 
-def test_the_controller_is_not_declared_silent_while_the_run_waits_for_the_recorder(clock):
-    plant = FakePlant()
-    sched = _scheduler(plant, clock, streams=("command",), lead=1)
+def _held_back_at_sample_2(plant: FakePlant, clock: FakeClock, **kwargs) -> LockstepScheduler:
+    """A run with a lead of 1 whose recorder said sample 0: samples 0 and 1 stepped, sample 2 held back."""
+    sched = _scheduler(plant, clock, streams=("command",), lead=1, **kwargs)
     sched.start()
     sched.pace(0)
     _answer(sched, 0)
     _answer(sched, 1)
-    assert sched.paused
+    assert sched.paused and plant.published == [0, 1]
+    return sched
+
+
+def test_the_controller_is_not_declared_silent_while_the_run_waits_for_the_recorder(clock):
+    plant = FakePlant()
+    sched = _held_back_at_sample_2(plant, clock)
     clock.now_s += 0.99 * LEAD_WAIT_S  # far past WAIT_S, since sample 1's publication
     assert sched.watchdog() == []
     assert plant.silenced == [] and sched.silent == set()
@@ -307,12 +313,7 @@ def test_the_controller_is_not_declared_silent_while_the_run_waits_for_the_recor
 
 def test_a_pacer_that_holds_the_run_lead_wait_s_is_given_up_until_it_speaks_again(clock):
     plant = FakePlant()
-    sched = _scheduler(plant, clock, streams=("command",), lead=1, final_index=20)
-    sched.start()
-    sched.pace(0)
-    _answer(sched, 0)
-    _answer(sched, 1)
-    assert sched.paused
+    sched = _held_back_at_sample_2(plant, clock, final_index=20)
     clock.now_s += 1.01 * LEAD_WAIT_S
     assert sched.watchdog() == [PACER]
     assert plant.silenced == [(2, [PACER])]
@@ -336,14 +337,13 @@ def test_lead_must_not_be_negative():
 def test_a_pacer_that_is_gone_is_given_up_at_once(clock):
     """The recorder exited (a full disk, a crash): the run does not wait lead_wait_s for it."""
     plant = FakePlant()
-    sched = _scheduler(plant, clock, streams=("command",), lead=1)
-    sched.start()
-    sched.pacer_gone()  # not waiting: nothing to give up
+    idle = _scheduler(plant, clock, streams=("command",), lead=1)
+    idle.start()
+    idle.pacer_gone()  # not waiting: nothing to give up
     assert plant.silenced == []
-    sched.pace(0)
-    _answer(sched, 0)
-    _answer(sched, 1)
-    assert sched.paused and sched.pauses == 1
+    plant = FakePlant()
+    sched = _held_back_at_sample_2(plant, clock)
+    assert sched.pauses == 1
     sched.pacer_gone()
     assert plant.silenced == [(2, [PACER])]
     assert plant.published == [0, 1, 2] and not sched.paused
@@ -352,12 +352,7 @@ def test_a_pacer_that_is_gone_is_given_up_at_once(clock):
 def test_no_sample_steps_before_it_is_published(clock):
     """A command for the held-back sample (a controller ahead of the plant) waits for the sample's publication."""
     plant = FakePlant()
-    sched = _scheduler(plant, clock, streams=("command",), lead=1)
-    sched.start()
-    sched.pace(0)
-    _answer(sched, 0)
-    _answer(sched, 1)
-    assert sched.paused and plant.published == [0, 1]
+    sched = _held_back_at_sample_2(plant, clock)
     _answer(sched, 2)  # sample 2 is not published yet
     assert plant.stepped == [0, 1]
     sched.pace(1)
