@@ -240,7 +240,7 @@ class Hogs:
             proc.wait()
 
 
-def _cpu_seconds(pid: int) -> float:
+def cpu_seconds(pid: int) -> float:
     """User + system CPU time of a live process (s), from /proc/<pid>/stat."""
     fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
@@ -298,7 +298,7 @@ def realtime_run(
                 for name, proc in graph.processes.items():
                     if proc.poll() is None:
                         try:
-                            cpu[name] = _cpu_seconds(proc.pid)
+                            cpu[name] = cpu_seconds(proc.pid)
                         except OSError:
                             pass
                 time.sleep(0.5)

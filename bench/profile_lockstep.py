@@ -13,7 +13,7 @@ py-spy (``py-spy record --format raw``, attached once the run has started, idle
 samples excluded) and prints each node's top frames by own and total samples;
 the collapsed stacks stay in DIR (feed them to flamegraph.pl or speedscope). Each
 variant also prints the CPU time each node used per sample, from the run start
-until the plant exited (/proc/PID/stat, read every 5 ms), and their sum over the
+until the plant exited (/proc/PID/stat as bench_graph.py reads it, every 5 ms), and their sum over the
 CPUs: the wall time a sample would take if the nodes' work packed the CPUs
 perfectly.
 py-spy is not a project requirement: ``.venv/bin/pip install py-spy``.
@@ -24,6 +24,7 @@ Run: ``ROS_DOMAIN_ID=63 .venv/bin/python bench/profile_lockstep.py --runs 3 --py
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import re
 import shutil
@@ -34,6 +35,8 @@ import threading
 import time
 from collections import Counter
 from pathlib import Path
+
+from bench_graph import cpu_seconds
 
 from afti_fcs.core.data_files import config_dir
 from afti_fcs.graph.demo import STOP_ORDER, check_exits, recorded_graph
@@ -91,28 +94,19 @@ def _wait_for_run_start(graph: NodeGraph) -> None:
         time.sleep(0.005)
 
 
-def cpu_s(pid: int) -> float | None:
-    """CPU time (user + system, s) process ``pid`` has used so far, or None if it is gone."""
-    try:
-        fields = Path(f"/proc/{pid}/stat").read_text().rpartition(")")[2].split()
-    except OSError:
-        return None
-    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")  # utime, stime
-
-
 def _meter_cpu(graph: NodeGraph, at_start: dict[str, float], latest: dict[str, float], done: threading.Event) -> None:
     """Each node's CPU time at the plant's run start into ``at_start``, then its latest reading into ``latest``
     every 5 ms until ``done`` (the plant's last reading is the one before its process went)."""
-    _wait_for_run_start(graph)
-    for name, proc in graph.processes.items():
-        used = cpu_s(proc.pid)
-        if used is not None:
-            at_start[name] = used
-    while not done.is_set():
+
+    def read_into(readings: dict[str, float]) -> None:
         for name, proc in graph.processes.items():
-            used = cpu_s(proc.pid)
-            if used is not None:
-                latest[name] = used
+            with contextlib.suppress(OSError):  # the process is gone: its last reading stays
+                readings[name] = cpu_seconds(proc.pid)
+
+    _wait_for_run_start(graph)
+    read_into(at_start)
+    while not done.is_set():
+        read_into(latest)
         done.wait(0.005)
 
 

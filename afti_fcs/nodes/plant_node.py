@@ -295,8 +295,8 @@ class PlantNode(AftiNode):
         if self.mode is Mode.LOCKSTEP and self.use_injector:
             streams.append("failure_status")
             self.status_sub = self.subscribe(topics.FAILURE_STATUS, self._on_failure_status)
-        # At least a /clock spacing: a recorder of /clock alone knows the time only that often.
-        paced_lead = max(self.recorder_lead, self.clock_samples) if self.recorder_lead else 0
+        # Lockstep only; at least a /clock spacing: a recorder of /clock alone knows the time only that often.
+        paced = self.mode is Mode.LOCKSTEP and self.recorder_lead > 0
         self.lockstep = LockstepScheduler(
             streams,
             final_index=self.n_samples or 0,
@@ -304,7 +304,7 @@ class PlantNode(AftiNode):
             publish=self._publish_sample,
             step=self._lockstep_step,
             on_silent=self._on_silent,
-            lead=paced_lead if self.mode is Mode.LOCKSTEP else 0,
+            lead=max(self.recorder_lead, self.clock_samples) if paced else 0,
             lead_wait_s=self.recorder_wait_s,
         )
         self.progress_sub = None

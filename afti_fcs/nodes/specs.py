@@ -267,9 +267,9 @@ PLANT = NodeParameters(
         ParameterSpec("lockstep_recorder_wait_s", P.DOUBLE, 30.0,
                       "lockstep: wall time a recorder may keep the run waiting before it is no longer waited for "
                       "(a warning; until it speaks again; at once if it is gone); longer than lockstep_wait_s "
-                      "because a recorder that was "
-                      "held off the CPU may have missed messages that its DDS reader recovers only at the "
-                      "writer's next heartbeat (about 3 s; measured: 5 s of waiting after a 3 s stop)",
+                      "because a recorder that was held off the CPU may have missed messages that its DDS reader "
+                      "recovers only at the writer's next heartbeat (about 3 s; measured: 5 s of waiting after a "
+                      "3 s stop)",
                       unit="s", low=0.01),
         USE_FAILURE_INJECTOR, COMPUTATION_DELAY,
         ParameterSpec("turbulence", P.STRING, "none",
