@@ -137,7 +137,8 @@ GATE_NAMES = GateNames(
     controller=topics.CONTROLLER_NODE,
     tick_nodes=topics.TICK_NODES,
     recorder=topics.RECORDER_NODE,
-    announcing=(topics.FDI_NODE,),
+    # A standby is ready once it hears the primary: a lockstep run that started before would end with it deaf.
+    announcing=(topics.FDI_NODE, topics.CONTROLLER_STANDBY),
     progress=topics.RECORDER_PROGRESS.name,
 )
 

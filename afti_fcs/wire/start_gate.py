@@ -36,7 +36,7 @@ class GateNames:
     recorder : str
         The recorder, whose readiness the plant awaits when it waits for it ('' : none).
     announcing : tuple of str
-        Other nodes that say on /afti/ready that their inputs are matched (the detector),
+        Other nodes that say on /afti/ready that their inputs are matched (the detector, a hot standby),
         awaited when the plant waits for them.
     progress : str
         The recorder's progress topic, whose publisher a lockstep run paced by the recorder awaits ('': none).

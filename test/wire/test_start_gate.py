@@ -176,6 +176,20 @@ def test_an_awaited_detector_must_say_its_inputs_are_matched():
                      monotonic=FakeClock()).check(_all_up()).go  # fmt: skip
 
 
+def test_the_plant_awaits_a_hot_standbys_word_that_it_hears_the_primary():
+    """The standby's reader must have matched the primary's command writer before t = 0: a 3 s lockstep
+    run takes 0.23 s of wall time, and one that started before (CI, stop 29) ended with the standby
+    deaf to all 150 of the primary's commands. The plant's own names, not the test's."""
+    from afti_fcs.nodes.plant_node import GATE_NAMES
+
+    wait = (*DEFAULT_WAIT, "controller_standby")
+    gate = StartGate(wait, lockstep=True, awaits_failure_status=True, timeout_s=TIMEOUT_S, names=GATE_NAMES,
+                     monotonic=FakeClock())  # fmt: skip
+    up = dict(nodes=frozenset({"plant_node", *wait}), measurement_subscribers=2)
+    assert gate.missing(_all_up(**up)) == ["controller_standby's inputs matched (/afti/ready)"]
+    assert gate.check(_all_up(**up, ready_nodes=frozenset({"controller_node", "controller_standby"}))).go
+
+
 def test_a_lockstep_run_paced_by_an_awaited_recorder_waits_for_its_progress_publisher():
     """Its word at t = 0 (latched) is then heard: a recorder starved from the start still paces the run."""
     names = replace(NAMES, recorder="recorder_node", progress="/afti/recorder/progress")
