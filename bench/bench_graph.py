@@ -31,7 +31,9 @@ Then the same run once more with two busy-loop processes hogging both cores
 real-time factor of a 10 s case with the recorder (simulated s per wall s;
 the median of ``--lockstep-runs``, interleaved) on the normal scheduler and
 with the plant and the controller on SCHED_FIFO, and its time per sample
-against the floor's round trip. The real-time scenario is the real-time
+against the floor's round trip, and by what the plant sent with the sample
+(nothing more, /clock, the tick), with the wait for the first command and the
+share of the wall in slow samples (:func:`lockstep_sample_times`). The real-time scenario is the real-time
 demo's (config/params/demo/g_command_failure_realtime.yaml: 0.9M, a frame of
 computation delay with the delay-tolerant design, right tail fails at 2 s, gain
 swap 0.1 s later) with the g command as a doublet, so the aircraft returns to trim.
@@ -407,6 +409,40 @@ def lockstep_factor(duration_s: float, work: Path, scheduler: str = "cfs", tag: 
     return duration_s / wall, wall
 
 
+SLOW_SAMPLE_MS = 2.0
+"""A lockstep sample this long (ms) counts as slow: over twice a plain one's median on this host."""
+
+
+def lockstep_sample_times(mcap: Path) -> dict[str, float]:
+    """Where a recorded lockstep run's wall time goes, by what the plant sent with each sample (ms, or a share).
+
+    A sample's time is from its measurement's publish to the next one's (the plant's clock). ``tick_ms``: the
+    median over the samples the plant sent a tick with (and /clock: the tick-driven nodes wake and send
+    their next samples, every node wakes for /clock); ``clock_ms``: with /clock only; ``plain_ms``: with
+    neither. ``first_command_ms``: from the first measurement to the first command (the reference and the
+    failure status of sample 0 can only be sent on the first tick). ``slow_share``: the share of the run's
+    wall time in samples over :data:`SLOW_SAMPLE_MS`.
+    """
+    rec = open_recording(mcap)
+    measurements = rec.on(topics.MEASUREMENT.name)
+    published = np.array([m.publish_time_ns for m in measurements], dtype=float) * 1e-6
+    took = np.diff(published)
+    period_ns = int(round(T * 1e9))
+    with_tick = {int(round(stamp_ns(msg.header.stamp) / period_ns)) for _, msg in rec.decoded(topics.TICK.name)}
+    with_clock = {int(round(stamp_ns(msg.clock) / period_ns)) for _, msg in rec.decoded(topics.CLOCK_NAME)}
+    k = np.arange(took.size)
+    tick = np.isin(k, sorted(with_tick))
+    clock = np.isin(k, sorted(with_clock)) & ~tick
+    first_command = rec.on(topics.ACTUATOR_COMMAND.name)[0].publish_time_ns * 1e-6
+    return {
+        "plain_ms": float(np.median(took[~tick & ~clock])),
+        "clock_ms": float(np.median(took[clock])) if clock.any() else float("nan"),
+        "tick_ms": float(np.median(took[tick])) if tick.any() else float("nan"),
+        "first_command_ms": float(first_command - published[0]),
+        "slow_share": float(took[took > SLOW_SAMPLE_MS].sum() / took.sum()),
+    }
+
+
 def _ratio(value: float, floor: float) -> str:
     return f"{value:7.2f} ({value / floor:5.1f}x)" if floor > 0 else f"{value:7.2f}"
 
@@ -515,6 +551,7 @@ def main() -> None:
             return
         # Interleaved (cfs fifo cfs fifo ...): the host's noise falls on both alike; medians.
         factors: dict[str, list[float]] = {name: [] for name in LOCKSTEP_SCHEDULERS}
+        samples: dict[str, list[dict[str, float]]] = {name: [] for name in LOCKSTEP_SCHEDULERS}
         failed: dict[str, str] = {}
         for i in range(args.lockstep_runs):
             for name in LOCKSTEP_SCHEDULERS:
@@ -524,6 +561,8 @@ def main() -> None:
                     factors[name].append(lockstep_factor(args.lockstep_duration, work, name, tag=f"_{i}")[0])
                 except RuntimeError as exc:
                     failed[name] = str(exc)  # said below; that scheduler's figure is not printed
+                    continue
+                samples[name].append(lockstep_sample_times(work / f"lockstep_{name}_{i}.mcap"))
         base = floor[args.executors[0]]["p50_ms"]
         print(f"\nlockstep, {args.lockstep_duration:.0f} s simulated with the recorder, {args.lockstep_runs} runs each "
               f"(fifo: the plant and the controller on SCHED_FIFO {REALTIME_PRIORITY}):")  # fmt: skip
@@ -536,6 +575,11 @@ def main() -> None:
             print(f"  {name:5} real-time factor median {factor:5.1f} (runs {', '.join(f'{v:.1f}' for v in values)}); "
                   f"{per_sample_ms:.3f} ms per sample = {per_sample_ms / base:.1f}x the floor's round trip "
                   f"({args.executors[0]}, {base:.3f} ms)")  # fmt: skip
+            med = {key: float(np.median([run[key] for run in samples[name]])) for key in samples[name][0]}
+            print(f"  {'':5} a sample (median of the runs' medians): {med['plain_ms']:.3f} ms plain, "
+                  f"{med['clock_ms']:.3f} with /clock, {med['tick_ms']:.3f} with the tick; the first command "
+                  f"{med['first_command_ms']:.1f} ms after the first measurement; {med['slow_share']:.0%} of the "
+                  f"wall in samples over {SLOW_SAMPLE_MS:g} ms")  # fmt: skip
 
 
 if __name__ == "__main__":
