@@ -187,6 +187,13 @@ class ControllerNode(AftiNode):
             # Its own command publisher is matched to this reader as well (a participant hears itself).
             self.inputs[topics.ACTUATOR_COMMAND.name] = self.primary_commands
             self._publishers_needed[topics.ACTUATOR_COMMAND.name] = 2
+            # That match is this reader's half only: the primary's writer sends nothing to it (volatile)
+            # until it has discovered the reader too, and in real time a standby deaf at t = 0 takes over at
+            # the first sample (T / 2). The primary's latched start-up gain set, heard on a reader made after
+            # the command reader, proves the other half: Fast DDS announces a process's readers in the order
+            # they are made, reliably, and the primary's gains writer answers only the later one.
+            self.primary_gains_heard = False
+            self.primary_gains = self.subscribe(topics.GAINS, self._on_primary_gains)
             self.takeover_timer = self.create_wall_timer(self.takeover_after_s, self._take_over_if_silent)
             self.takeover_timer.cancel()
         self.ready_pub = self.create_publisher(DiagnosticArray, topics.READY.relative, topics.READY.qos)
@@ -252,11 +259,14 @@ class ControllerNode(AftiNode):
 
     # -- inputs -------------------------------------------------------------
     def _unmatched_inputs(self) -> list[str]:
-        return [
+        unmatched = [
             name
             for name, sub in self.inputs.items()
             if sub.get_publisher_count() < self._publishers_needed.get(name, 1)
         ]
+        if self.standby and not self.primary_gains_heard:
+            unmatched.append(topics.GAINS.name)  # the primary's writer may not send to this standby yet
+        return unmatched
 
     def _announce_ready_when_matched(self) -> None:
         """Once every input has a matched publisher, say so on /afti/ready (the plant waits for it).
@@ -496,6 +506,10 @@ class ControllerNode(AftiNode):
         self.timing_pub.publish(self.timing_cdr.encode(stamp, [period, done - wall, latency, float(overrun)]))
 
     # -- hot standby ----------------------------------------------------------
+    def _on_primary_gains(self, msg: DiagnosticArray) -> None:
+        """Standby: a gain set came (the primary's, before this standby takes over): the primary knows its readers."""
+        self.primary_gains_heard = True
+
     def _on_primary_command(self, msg: JointState) -> None:
         """Standby: the primary answered a sample; a held command for it (or an earlier one) is not needed."""
         if self.active:

@@ -9,6 +9,7 @@ from contextlib import contextmanager
 import numpy as np
 import pytest
 import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
@@ -99,6 +100,26 @@ def test_the_standby_is_ready_only_once_the_primary_s_command_is_matched(tmp_pat
         primary.create_publisher(JointState, topics.ACTUATOR_COMMAND.name, topics.ACTUATOR_COMMAND.qos)
         _spin_until(executor, lambda: topics.ACTUATOR_COMMAND.name not in standby._unmatched_inputs())  # noqa: SLF001
         assert topics.ACTUATOR_COMMAND.name not in standby._unmatched_inputs()  # noqa: SLF001
+        primary.destroy_node()
+
+
+def test_the_standby_is_ready_only_once_it_heard_the_primarys_start_up_gains(tmp_path, domain):
+    """Its reader matched to the primary's command writer is only its half of the match.
+
+    The primary's writer sends to it (volatile) only once the primary has discovered the reader too; in
+    real time a standby deaf at t = 0 takes over at the first sample. The primary's latched start-up
+    gain set, heard on a reader the standby made after its command reader, says the primary has.
+    """
+    with _standby(tmp_path, domain) as (standby, theirs, executor):
+        primary = Node(topics.CONTROLLER_NODE, context=theirs)
+        primary.create_publisher(JointState, topics.ACTUATOR_COMMAND.name, topics.ACTUATOR_COMMAND.qos)
+        _spin_until(executor, lambda: topics.ACTUATOR_COMMAND.name not in standby._unmatched_inputs())  # noqa: SLF001
+        _spin_until(executor, lambda: False, timeout_s=0.3)
+        assert topics.GAINS.name in standby._unmatched_inputs()  # noqa: SLF001 -- the command matched, no gains heard
+        gains = primary.create_publisher(DiagnosticArray, topics.GAINS.name, topics.GAINS.qos)
+        gains.publish(standby.gain_set(0, "start-up").to_msg())  # before the standby's reader matched: latched
+        _spin_until(executor, lambda: topics.GAINS.name not in standby._unmatched_inputs())  # noqa: SLF001
+        assert topics.GAINS.name not in standby._unmatched_inputs()  # noqa: SLF001
         primary.destroy_node()
 
 
