@@ -11,6 +11,7 @@ from dataclasses import replace
 
 import pytest
 
+from afti_fcs.nodes.plant_node import GATE_NAMES
 from afti_fcs.wire.start_gate import GateNames, GraphView, StartGate
 
 NAMES = GateNames(
@@ -148,46 +149,33 @@ def test_a_complete_graph_is_go_even_after_the_timeout():
     assert decision.go and not decision.timed_out
 
 
-def test_an_awaited_recorder_must_say_its_topics_are_matched():
-    """A recorder that matched the controller's command 0.7 s late heard it as history: round trip p99 648 ms."""
-    names = replace(NAMES, recorder="recorder_node")
-    wait = (*DEFAULT_WAIT, "recorder_node")
-    gate = StartGate(wait, lockstep=True, awaits_failure_status=True, timeout_s=TIMEOUT_S, names=names,
+ANNOUNCING = [
+    # A recorder that matched the controller's command 0.7 s late heard it as history: round trip p99 648 ms.
+    pytest.param("recorder_node", replace(NAMES, recorder="recorder_node"), True,
+                 "recorder_node's topics matched (/afti/ready)", id="recorder"),
+    # fdi_node reads the measurement, the command and (surface_sensors) the surface readings: a real-time
+    # run that started while it was still discovering them would fly its first samples past the detector.
+    pytest.param("fdi_node", replace(NAMES, announcing=("fdi_node",)), False,
+                 "fdi_node's inputs matched (/afti/ready)", id="detector"),
+    # The standby must hear the primary's commands from t = 0: a 3 s lockstep run takes 0.23 s of wall
+    # time, and one that started before (CI, stop 29) ended with the standby deaf to all 150 of them.
+    # The plant's own names, not the test's.
+    pytest.param("controller_standby", GATE_NAMES, True,
+                 "controller_standby's inputs matched (/afti/ready)", id="hot_standby"),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(("node", "names", "lockstep", "phrase"), ANNOUNCING)
+def test_an_awaited_node_that_announces_its_readiness_must_have_said_so(node, names, lockstep, phrase):
+    wait = (*DEFAULT_WAIT, node)
+    gate = StartGate(wait, lockstep=lockstep, awaits_failure_status=lockstep, timeout_s=TIMEOUT_S, names=names,
                      monotonic=FakeClock())  # fmt: skip
     up = dict(nodes=frozenset({"plant_node", *wait}), measurement_subscribers=2)
-    assert gate.missing(_all_up(**up)) == ["recorder_node's topics matched (/afti/ready)"]
-    assert gate.check(_all_up(**up, ready_nodes=frozenset({"controller_node", "recorder_node"}))).go
+    assert gate.missing(_all_up(**up)) == [phrase]
+    assert gate.check(_all_up(**up, ready_nodes=frozenset({"controller_node", node}))).go
     # not awaited: not needed
-    assert _gate().check(_all_up()).go
-
-
-def test_an_awaited_detector_must_say_its_inputs_are_matched():
-    """fdi_node reads the measurement, the command and (surface_sensors) the surface readings: a real-time run
-    that started while it was still discovering them would fly its first samples past the detector."""
-    names = replace(NAMES, announcing=("fdi_node",))
-    wait = (*DEFAULT_WAIT, "fdi_node")
-    gate = StartGate(wait, lockstep=False, awaits_failure_status=False, timeout_s=TIMEOUT_S, names=names,
-                     monotonic=FakeClock())  # fmt: skip
-    up = dict(nodes=frozenset({"plant_node", *wait}), measurement_subscribers=2)
-    assert gate.missing(_all_up(**up)) == ["fdi_node's inputs matched (/afti/ready)"]
-    assert gate.check(_all_up(**up, ready_nodes=frozenset({"controller_node", "fdi_node"}))).go
-    # a detector the plant does not wait for is not awaited
-    assert StartGate(DEFAULT_WAIT, lockstep=False, awaits_failure_status=False, timeout_s=TIMEOUT_S, names=names,
-                     monotonic=FakeClock()).check(_all_up()).go  # fmt: skip
-
-
-def test_the_plant_awaits_a_hot_standbys_word_that_it_hears_the_primary():
-    """The standby's reader must have matched the primary's command writer before t = 0: a 3 s lockstep
-    run takes 0.23 s of wall time, and one that started before (CI, stop 29) ended with the standby
-    deaf to all 150 of the primary's commands. The plant's own names, not the test's."""
-    from afti_fcs.nodes.plant_node import GATE_NAMES
-
-    wait = (*DEFAULT_WAIT, "controller_standby")
-    gate = StartGate(wait, lockstep=True, awaits_failure_status=True, timeout_s=TIMEOUT_S, names=GATE_NAMES,
-                     monotonic=FakeClock())  # fmt: skip
-    up = dict(nodes=frozenset({"plant_node", *wait}), measurement_subscribers=2)
-    assert gate.missing(_all_up(**up)) == ["controller_standby's inputs matched (/afti/ready)"]
-    assert gate.check(_all_up(**up, ready_nodes=frozenset({"controller_node", "controller_standby"}))).go
+    assert StartGate(DEFAULT_WAIT, lockstep=lockstep, awaits_failure_status=lockstep, timeout_s=TIMEOUT_S,
+                     names=names, monotonic=FakeClock()).check(_all_up()).go  # fmt: skip
 
 
 def test_a_lockstep_run_paced_by_an_awaited_recorder_waits_for_its_progress_publisher():
