@@ -410,35 +410,43 @@ def lockstep_factor(duration_s: float, work: Path, scheduler: str = "cfs", tag: 
 
 
 SLOW_SAMPLE_MS = 2.0
-"""A lockstep sample this long (ms) counts as slow: over twice a plain one's median on this host."""
+"""A lockstep sample this long (ms) counts as slow: twice and more a plain one's median on this host (0.66-1.06 ms)."""
+
+
+def _median_ms(values: np.ndarray) -> float:
+    return float(np.median(values)) if values.size else float("nan")
 
 
 def lockstep_sample_times(mcap: Path) -> dict[str, float]:
     """Where a recorded lockstep run's wall time goes, by what the plant sent with each sample (ms, or a share).
 
-    A sample's time is from its measurement's publish to the next one's (the plant's clock). ``tick_ms``: the
-    median over the samples the plant sent a tick with (and /clock: the tick-driven nodes wake and send
-    their next samples, every node wakes for /clock); ``clock_ms``: with /clock only; ``plain_ms``: with
-    neither. ``first_command_ms``: from the first measurement to the first command (the reference and the
-    failure status of sample 0 can only be sent on the first tick). ``slow_share``: the share of the run's
-    wall time in samples over :data:`SLOW_SAMPLE_MS`.
+    A sample's time is from its measurement's publish to the next one's (the plant's clock); sample k is
+    the measurement's stamp over T. ``tick_ms``: the median over the samples the plant sent a tick with
+    (the tick-driven nodes wake and send their next samples; with the default spacings, 10 and 5, /clock
+    goes with it); ``clock_ms``: with /clock and no tick (every node wakes for /clock); ``plain_ms``:
+    with neither. ``first_command_ms``: from the first measurement to the first command (the reference
+    and the failure status of sample 0 can only be sent on the first tick). ``slow_share``: the share of
+    the run's wall time in samples over :data:`SLOW_SAMPLE_MS`. NaN where the run has no such sample.
     """
     rec = open_recording(mcap)
-    measurements = rec.on(topics.MEASUREMENT.name)
-    published = np.array([m.publish_time_ns for m in measurements], dtype=float) * 1e-6
-    took = np.diff(published)
+    measurements = rec.decoded(topics.MEASUREMENT.name)
+    commands = rec.on(topics.ACTUATOR_COMMAND.name)
+    if len(measurements) < 2 or not commands:
+        nan = float("nan")
+        return {"plain_ms": nan, "clock_ms": nan, "tick_ms": nan, "first_command_ms": nan, "slow_share": nan}
     period_ns = int(round(T * 1e9))
-    with_tick = {int(round(stamp_ns(msg.header.stamp) / period_ns)) for _, msg in rec.decoded(topics.TICK.name)}
-    with_clock = {int(round(stamp_ns(msg.clock) / period_ns)) for _, msg in rec.decoded(topics.CLOCK_NAME)}
-    k = np.arange(took.size)
-    tick = np.isin(k, sorted(with_tick))
-    clock = np.isin(k, sorted(with_clock)) & ~tick
-    first_command = rec.on(topics.ACTUATOR_COMMAND.name)[0].publish_time_ns * 1e-6
+    published = np.array([m.publish_time_ns for m, _ in measurements], dtype=float) * 1e-6
+    took = np.diff(published)
+    k = np.array([round(stamp_ns(msg.header.stamp) / period_ns) for _, msg in measurements[:-1]])
+    with_tick = [round(stamp_ns(msg.header.stamp) / period_ns) for _, msg in rec.decoded(topics.TICK.name)]
+    with_clock = [round(stamp_ns(msg.clock) / period_ns) for _, msg in rec.decoded(topics.CLOCK_NAME)]
+    tick = np.isin(k, with_tick)
+    clock = np.isin(k, with_clock) & ~tick
     return {
-        "plain_ms": float(np.median(took[~tick & ~clock])),
-        "clock_ms": float(np.median(took[clock])) if clock.any() else float("nan"),
-        "tick_ms": float(np.median(took[tick])) if tick.any() else float("nan"),
-        "first_command_ms": float(first_command - published[0]),
+        "plain_ms": _median_ms(took[~tick & ~clock]),
+        "clock_ms": _median_ms(took[clock]),
+        "tick_ms": _median_ms(took[tick]),
+        "first_command_ms": float(commands[0].publish_time_ns * 1e-6 - published[0]),
         "slow_share": float(took[took > SLOW_SAMPLE_MS].sum() / took.sum()),
     }
 

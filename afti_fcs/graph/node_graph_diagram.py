@@ -55,8 +55,9 @@ SUBSCRIBERS: dict[str, tuple[str, ...]] = {
 }
 """Who reads each topic, the recorder aside (it reads every one); a topic not listed only the recorder reads."""
 
-STANDBY_READS: tuple[str, ...] = (topics.ACTUATOR_COMMAND.name,)
-"""What controller_node reads only as ``controller_standby`` (the primary's command): named in its box, no edge."""
+STANDBY_READS: tuple[str, ...] = (topics.ACTUATOR_COMMAND.name, topics.GAINS.name)
+"""What controller_node reads only as ``controller_standby`` (the primary's command and gains): named in its box,
+no edge."""
 
 
 CRITICAL_PATH: tuple[tuple[str, str, str], ...] = (

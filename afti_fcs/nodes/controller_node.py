@@ -124,6 +124,7 @@ class ControllerNode(AftiNode):
         self.error_pub = self.create_publisher(JointState, topics.ERROR.relative, topics.ERROR.qos)
         self.integrator_pub = self.create_publisher(JointState, topics.INTEGRATOR.relative, topics.INTEGRATOR.qos)
         self.timing_pub = self.create_publisher(JointState, topics.TIMING.relative, topics.TIMING.qos)
+        # After the command publisher: a standby takes the start-up gains as proof that it does get the commands.
         self.gains_pub = self.create_publisher(DiagnosticArray, topics.GAINS.relative, topics.GAINS.qos)
         # Per-sample messages go out as CDR bytes packed from fixed-name templates (see JointStateEncoder).
         self.command_cdr = JointStateEncoder(SURFACE_NAMES, topics.ACTUATOR_COMMAND.frame_id)
@@ -190,8 +191,9 @@ class ControllerNode(AftiNode):
             # That match is this reader's half only: the primary's writer sends nothing to it (volatile)
             # until it has discovered the reader too, and in real time a standby deaf at t = 0 takes over at
             # the first sample (T / 2). The primary's latched start-up gain set, heard on a reader made after
-            # the command reader, proves the other half: Fast DDS announces a process's readers in the order
-            # they are made, reliably, and the primary's gains writer answers only the later one.
+            # the command reader, proves the other half: Fast DDS (simple discovery) announces a process's
+            # readers in the order they are made, reliably, and the primary makes its command writer before it
+            # announces its start-up gains, so it had paired that writer with the earlier reader first.
             self.primary_gains_heard = False
             self.primary_gains = self.subscribe(topics.GAINS, self._on_primary_gains)
             self.takeover_timer = self.create_wall_timer(self.takeover_after_s, self._take_over_if_silent)
@@ -278,7 +280,8 @@ class ControllerNode(AftiNode):
         if self._unmatched_inputs():
             return
         self.ready_timer.cancel()
-        self.ready_pub.publish(Ready(self.get_name(), tuple(self.inputs)).to_msg(self.now_ns()))
+        heard = (topics.GAINS.name,) if self.standby else ()  # the primary's start-up set, heard
+        self.ready_pub.publish(Ready(self.get_name(), (*self.inputs, *heard)).to_msg(self.now_ns()))
 
     def _reject(self, exc: MessageError, stamp: int | None) -> None:
         """Count and report a rejected input; ``stamp`` None: bytes that are no JointState, so no sample of theirs.
@@ -507,7 +510,9 @@ class ControllerNode(AftiNode):
 
     # -- hot standby ----------------------------------------------------------
     def _on_primary_gains(self, msg: DiagnosticArray) -> None:
-        """Standby: a gain set came (the primary's, before this standby takes over): the primary knows its readers."""
+        """Standby: the primary's gain set came: the primary has discovered this standby's command reader too."""
+        if self.active:
+            return  # its own, announced at its takeover
         self.primary_gains_heard = True
 
     def _on_primary_command(self, msg: JointState) -> None:

@@ -112,7 +112,7 @@ def test_the_standby_is_ready_only_once_it_heard_the_primarys_start_up_gains(tmp
     """
     with _standby(tmp_path, domain) as (standby, theirs, executor):
         primary = Node(topics.CONTROLLER_NODE, context=theirs)
-        primary.create_publisher(JointState, topics.ACTUATOR_COMMAND.name, topics.ACTUATOR_COMMAND.qos)
+        command = primary.create_publisher(JointState, topics.ACTUATOR_COMMAND.name, topics.ACTUATOR_COMMAND.qos)
         _spin_until(executor, lambda: topics.ACTUATOR_COMMAND.name not in standby._unmatched_inputs())  # noqa: SLF001
         _spin_until(executor, lambda: False, timeout_s=0.3)
         assert topics.GAINS.name in standby._unmatched_inputs()  # noqa: SLF001 -- the command matched, no gains heard
@@ -120,6 +120,9 @@ def test_the_standby_is_ready_only_once_it_heard_the_primarys_start_up_gains(tmp
         gains.publish(standby.gain_set(0, "start-up").to_msg())  # before the standby's reader matched: latched
         _spin_until(executor, lambda: topics.GAINS.name not in standby._unmatched_inputs())  # noqa: SLF001
         assert topics.GAINS.name not in standby._unmatched_inputs()  # noqa: SLF001
+        # and what it proves: the primary's command writer sends to the standby
+        command.publish(joint_state(0, SURFACE_NAMES, [0.0] * len(SURFACE_NAMES)))
+        _wait_until_waiting(standby, timeout_s=2.0)
         primary.destroy_node()
 
 
