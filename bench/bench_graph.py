@@ -61,7 +61,7 @@ from afti_fcs.core.data_files import config_dir
 from afti_fcs.core.scenario import thesis_magnitude
 from afti_fcs.graph.demo import STOP_ORDER, check_exits, diverged, recorded_graph
 from afti_fcs.graph.params_files import REALTIME_PRIORITY
-from afti_fcs.recording.reader import open_recording
+from afti_fcs.recording.reader import Recording, open_recording
 from afti_fcs.recording.runs import load_run
 from afti_fcs.wire import topics
 from afti_fcs.wire.given_parameters import parameters_for
@@ -380,8 +380,11 @@ LOCKSTEP_SCHEDULERS = {
 (realtime_priority, as the real-time demo sets it; the other nodes and the recorder stay on the normal one)."""
 
 
-def lockstep_factor(duration_s: float, work: Path, scheduler: str = "cfs", tag: str = "") -> tuple[float, float]:
-    """(simulated s per wall s, wall s) of a recorded lockstep run of ``duration_s`` simulated seconds.
+def lockstep_factor(
+    duration_s: float, work: Path, scheduler: str = "cfs", tag: str = ""
+) -> tuple[float, float, dict[str, float]]:
+    """(simulated s per wall s, wall s, :func:`lockstep_sample_times`) of a recorded lockstep run of
+    ``duration_s`` simulated seconds.
 
     Raises RuntimeError if the recording lost a sample, or if the run was to be on SCHED_FIFO and was not.
     """
@@ -406,7 +409,7 @@ def lockstep_factor(duration_s: float, work: Path, scheduler: str = "cfs", tag: 
     ticks = rec.on(topics.TICK.name)
     # First to last sample, start-up excluded, by the plant's publish times (not the recorder's receive times).
     wall = (ticks[-1].publish_time_ns - ticks[0].publish_time_ns) * 1e-9
-    return duration_s / wall, wall
+    return duration_s / wall, wall, lockstep_sample_times(rec)
 
 
 SLOW_SAMPLE_MS = 2.0
@@ -417,7 +420,7 @@ def _median_ms(values: np.ndarray) -> float:
     return float(np.median(values)) if values.size else float("nan")
 
 
-def lockstep_sample_times(mcap: Path) -> dict[str, float]:
+def lockstep_sample_times(rec: Recording) -> dict[str, float]:
     """Where a recorded lockstep run's wall time goes, by what the plant sent with each sample (ms, or a share).
 
     A sample's time is from its measurement's publish to the next one's (the plant's clock); sample k is
@@ -428,7 +431,6 @@ def lockstep_sample_times(mcap: Path) -> dict[str, float]:
     and the failure status of sample 0 can only be sent on the first tick). ``slow_share``: the share of
     the run's wall time in samples over :data:`SLOW_SAMPLE_MS`. NaN where the run has no such sample.
     """
-    rec = open_recording(mcap)
     measurements = rec.decoded(topics.MEASUREMENT.name)
     commands = rec.on(topics.ACTUATOR_COMMAND.name)
     if len(measurements) < 2 or not commands:
@@ -566,11 +568,12 @@ def main() -> None:
                 if name in failed:
                     continue
                 try:
-                    factors[name].append(lockstep_factor(args.lockstep_duration, work, name, tag=f"_{i}")[0])
+                    factor, _wall, times = lockstep_factor(args.lockstep_duration, work, name, tag=f"_{i}")
                 except RuntimeError as exc:
                     failed[name] = str(exc)  # said below; that scheduler's figure is not printed
                     continue
-                samples[name].append(lockstep_sample_times(work / f"lockstep_{name}_{i}.mcap"))
+                factors[name].append(factor)
+                samples[name].append(times)
         base = floor[args.executors[0]]["p50_ms"]
         print(f"\nlockstep, {args.lockstep_duration:.0f} s simulated with the recorder, {args.lockstep_runs} runs each "
               f"(fifo: the plant and the controller on SCHED_FIFO {REALTIME_PRIORITY}):")  # fmt: skip
