@@ -23,7 +23,10 @@ but sends nothing while the primary's command for each sample arrives. When
 one has not come ``takeover_after_s`` after the standby computed that sample,
 it sends its own, announces its gains, reports a ``takeover`` event, and from
 then on commands the surfaces itself (for good: a primary that comes back
-would send the same commands, computed from the same inputs).
+would send the same commands, computed from the same inputs). Until it has
+heard anything of the primary (its start-up gains or a command), as when it
+was started into a running graph, it takes over no earlier than
+``unheard_primary_grace_s`` after its own first sample.
 """
 
 from __future__ import annotations
@@ -117,6 +120,9 @@ class ControllerNode(AftiNode):
         self.crash_at_s = self.parameter("crash_at_s")
         self._held: tuple[int, object, float] | None = None  # standby: (stamp, law output, compute start)
         self.primary_stamp = -1  # standby: the latest sample the primary answered (ns)
+        self.unheard_primary_grace_s = self.parameter("unheard_primary_grace_s")
+        self._first_held_wall: float | None = None  # standby: when it first held a sample (time.monotonic, s)
+        self._grace_said = False
 
         self.command_pub = self.create_publisher(
             JointState, topics.ACTUATOR_COMMAND.relative, topics.ACTUATOR_COMMAND.qos
@@ -480,6 +486,8 @@ class ControllerNode(AftiNode):
         if sent is not None:
             self._send_rest(stamp, out, wall, *sent)
         elif stamp > self.primary_stamp:  # the primary has not answered it yet: wait for it
+            if self._first_held_wall is None:
+                self._first_held_wall = time.monotonic()
             self._held = (stamp, out, wall)
             self.takeover_timer.reset()
 
@@ -513,16 +521,45 @@ class ControllerNode(AftiNode):
         """Standby: the primary's gain set came: the primary has discovered this standby's command reader too."""
         if self.active:
             return  # its own, announced at its takeover
+        if not self.heard_primary:
+            self._say_heard_late("its gain set")
         self.primary_gains_heard = True
 
     def _on_primary_command(self, msg: JointState) -> None:
         """Standby: the primary answered a sample; a held command for it (or an earlier one) is not needed."""
         if self.active:
             return
+        if not self.heard_primary:
+            self._say_heard_late("its command")
         self.primary_stamp = max(self.primary_stamp, stamp_ns(msg.header.stamp))
         if self._held is not None and self._held[0] <= self.primary_stamp:
             self._held = None
             self.takeover_timer.cancel()
+
+    @property
+    def heard_primary(self) -> bool:
+        """Standby: whether anything of the primary came (its start-up gains or a command): it gets its commands."""
+        return self.primary_gains_heard or self.primary_stamp >= 0
+
+    def _say_heard_late(self, what: str) -> None:
+        """Standby: the primary first heard after this standby's first sample (it was started into a running graph)."""
+        if self._first_held_wall is not None:
+            late_s = time.monotonic() - self._first_held_wall
+            self.get_logger().info(f"heard the primary ({what}) {late_s:.3f} s after this standby's first sample")
+
+    def _within_unheard_grace(self) -> bool:
+        """Standby: nothing of the primary heard yet, and its first sample less than the grace ago."""
+        if self.heard_primary or self._first_held_wall is None:
+            return False
+        if time.monotonic() - self._first_held_wall >= self.unheard_primary_grace_s:
+            return False
+        if not self._grace_said:
+            self._grace_said = True
+            self.get_logger().warning(
+                "nothing heard of the primary yet (started into a running graph?): no takeover before "
+                f"{self.unheard_primary_grace_s} s after this standby's first sample, or before the primary is heard"
+            )
+        return True
 
     def _take_over_if_silent(self) -> None:
         """Standby: the primary did not answer the held sample in time: command the surfaces from now on."""
@@ -533,11 +570,17 @@ class ControllerNode(AftiNode):
             self.read_waiting(self.primary_commands)
         if self._held is None or self.active:
             return
+        if self._within_unheard_grace():
+            # Started into a running graph, the standby gets the primary's commands only once the primary's
+            # process has discovered it (Fast DDS: up to a participant announcement period, 3 s, later);
+            # silence until then is no proof the primary is gone.
+            self._held = None
+            return
         stamp, out, wall = self._held
         self._held = None
         self.active = True
         t_s = self.run_time_s(stamp)
-        last = "none" if self.primary_stamp < 0 else repr(self.run_time_s(self.primary_stamp))
+        last = "none" if self.primary_stamp < 0 else f"{self.run_time_s(self.primary_stamp):.3f}"
         self.get_logger().warning(
             f"primary silent for {self.takeover_after_s} s after sample t = {t_s:.3f} s (its last: {last} s): "
             "taking over"

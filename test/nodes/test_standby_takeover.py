@@ -30,10 +30,12 @@ T_NS = 20_000_000
 
 
 @contextmanager
-def _standby(tmp_path, domain) -> Iterator[tuple[ControllerNode, rclpy.Context, SingleThreadedExecutor]]:
+def _standby(
+    tmp_path, domain, **overrides: str
+) -> Iterator[tuple[ControllerNode, rclpy.Context, SingleThreadedExecutor]]:
     """A lockstep standby ControllerNode spun by the executor yielded, and a context for a stand-in primary."""
     spec = NodeSpec(topics.CONTROLLER_NODE, PARAMS / "demo" / "g_command_failure_lockstep.yaml",
-                    {"role": "standby"}, name=topics.CONTROLLER_STANDBY)  # fmt: skip
+                    {"role": "standby", **overrides}, name=topics.CONTROLLER_STANDBY)  # fmt: skip
     argv = spec.argv(spec.renamed_params(tmp_path))
     rclpy.init(args=argv[argv.index("--ros-args") :], domain_id=domain)
     theirs = rclpy.Context()  # the remap renames every node of a context: the primary gets its own
@@ -60,7 +62,8 @@ def _spin_until(executor: SingleThreadedExecutor, done, timeout_s: float = 20.0)
 
 @pytest.fixture(params=[True, False], ids=["rcl_take", "rclpy_subscription"])
 def standby_and_primary(request, tmp_path, domain, monkeypatch):
-    """A lockstep standby ControllerNode and a stand-in primary (a node named controller_node), matched."""
+    """A lockstep standby ControllerNode and a stand-in primary (a node named controller_node), matched, and
+    its start-up gain set heard (as a real primary's, before the first sample)."""
     monkeypatch.setattr(base, "sender_identity_available", lambda: request.param)
     with _standby(tmp_path, domain) as (standby, theirs, executor):
         primary = Node(topics.CONTROLLER_NODE, context=theirs)
@@ -80,6 +83,10 @@ def standby_and_primary(request, tmp_path, domain, monkeypatch):
 
         _spin_until(executor, lambda: matched() and named())
         assert named(), "the standby never saw the stand-in primary"
+        gains = primary.create_publisher(DiagnosticArray, topics.GAINS.name, topics.GAINS.qos)
+        gains.publish(standby.gain_set(0, "start-up").to_msg())
+        _spin_until(executor, lambda: standby.heard_primary)
+        assert standby.heard_primary
         assert isinstance(standby.primary_commands, SenderIdentifiedSubscription) is request.param
         yield standby, primary, command, heard
         primary.destroy_node()
@@ -169,3 +176,24 @@ def test_a_silent_primary_is_taken_over_from(standby_and_primary):
     standby._sample(stamp, stamp * 1e-9, np.zeros(6), np.zeros(6), np.zeros(8))  # noqa: SLF001
     standby._take_over_if_silent()  # noqa: SLF001
     assert standby.active and standby._held is None  # noqa: SLF001
+
+
+def test_a_standby_that_heard_nothing_of_the_primary_takes_over_only_after_its_grace(tmp_path, domain):
+    """Started into a running graph, a standby gets the primary's commands only once the primary's process
+    has discovered it; until then silence is no proof the primary is gone. With nothing of the primary heard
+    (here: there is none) it holds off for ``unheard_primary_grace_s`` after its first sample, then takes over.
+    Without the grace, 5 of 19 standbys started into the real-time headline case took over from a live primary.
+    """
+    grace_s = 1.0
+    with _standby(tmp_path, domain, unheard_primary_grace_s=str(grace_s)) as (standby, _, executor):
+        assert not standby.heard_primary
+        stamp = 3 * T_NS
+        standby._sample(stamp, stamp * 1e-9, np.zeros(6), np.zeros(6), np.zeros(8))  # noqa: SLF001
+        standby._take_over_if_silent()  # noqa: SLF001 -- its deadline, well within the grace
+        assert not standby.active and standby._held is None  # noqa: SLF001 -- the sample is let go
+        _spin_until(executor, lambda: False, timeout_s=grace_s)
+        stamp += T_NS
+        standby._sample(stamp, stamp * 1e-9, np.zeros(6), np.zeros(6), np.zeros(8))  # noqa: SLF001
+        assert standby._held is not None  # noqa: SLF001
+        standby._take_over_if_silent()  # noqa: SLF001 -- past the grace: the primary is taken for gone
+        assert standby.active and standby._held is None  # noqa: SLF001

@@ -68,6 +68,7 @@
       sigma: [2.0, 1.0, 0.8, 0.25, 0.18, 0.3]
     role: primary
     takeover_after_s: 1.0
+    unheard_primary_grace_s: 5.0
     crash_at_s: -1.0
 /**/command_node:
   ros__parameters:

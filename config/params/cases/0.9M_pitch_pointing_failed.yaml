@@ -68,6 +68,7 @@
       sigma: [2.0, 3.0, 2.35, 1.0, 2.3, 1.0]
     role: primary
     takeover_after_s: 1.0
+    unheard_primary_grace_s: 5.0
     crash_at_s: -1.0
 /**/command_node:
   ros__parameters:
