@@ -361,7 +361,7 @@ def run_demo(out: Path, *, realtime: bool = False, echo=print) -> int:
     report = comparison.report([ros_runs[0], batch])
     (compare_dir / "report.md").write_text(report, encoding="utf-8")
     figures = comparison.write_figures([ros_runs[0], batch], compare_dir, f"{mode}_keep_vs_batch")
-    worst = max(comparison.differences(ros_runs[0], batch), key=lambda d: d.max_abs if np.isfinite(d.max_abs) else 0)
+    worst = comparison.largest(comparison.differences(ros_runs[0], batch))
     summary += [
         f"## ROS {mode} run vs batch reference",
         "",
@@ -464,7 +464,7 @@ def run_realtime_demo(out: Path, *, echo=print) -> int:
         compare_dir.mkdir(parents=True, exist_ok=True)
         (compare_dir / "report.md").write_text(comparison.report([ros, batch]), encoding="utf-8")
         figures += comparison.write_figures([ros, batch], compare_dir, f"realtime_{run.executor}_vs_batch")
-        worst = max(comparison.differences(ros, batch), key=lambda d: d.max_abs if np.isfinite(d.max_abs) else 0)
+        worst = comparison.largest(comparison.differences(ros, batch))
         lines += [
             f"## ROS realtime run ({run.executor}) vs batch reference",
             "",
@@ -531,8 +531,11 @@ def run_crash_demo(out: Path, *, realtime: bool = False, echo=print) -> int:
     # Samples without a recorded command, beyond those the uninterrupted run has (its last sample is never answered).
     missing = [int(np.sum(~np.isfinite(run.result.command[:, 0]))) for run in runs]
     lost = missing[1] - missing[0]
-    differences = comparison.differences(runs[1], runs[0])
-    worst = max(differences, key=lambda d: d.max_abs if np.isfinite(d.max_abs) else 0)
+    worst = comparison.largest(comparison.differences(runs[1], runs[0]))
+    # Two real-time flights differ before the crash too (where their overruns fall, the first samples):
+    # what the takeover did is the difference from the crash on, beside that spread.
+    before = comparison.largest(comparison.differences(runs[1], runs[0], until_s=CRASH_AT_S))
+    after = comparison.largest(comparison.differences(runs[1], runs[0], since_s=CRASH_AT_S))
     stable = not diverged(runs[1])
     summary = {
         "mode": mode,
@@ -545,6 +548,8 @@ def run_crash_demo(out: Path, *, realtime: bool = False, echo=print) -> int:
         "commands_lost": lost,
         "stable": stable,
         "largest_difference": {"channel": worst.name, "value": worst.max_abs, "unit": worst.unit},
+        "largest_difference_before_crash": {"channel": before.name, "value": before.max_abs, "unit": before.unit},
+        "largest_difference_after_crash": {"channel": after.name, "value": after.max_abs, "unit": after.unit},
     }
     compare_dir = out / f"{mode}_crash_vs_uninterrupted"
     compare_dir.mkdir(parents=True, exist_ok=True)
@@ -555,12 +560,15 @@ def run_crash_demo(out: Path, *, realtime: bool = False, echo=print) -> int:
              f"kills itself (SIGKILL) at t = {CRASH_AT_S} s, exit {primary_exit}; the hot standby {took}; "
              f"{lost} sample(s) without a command.", "",
              f"Crash run vs uninterrupted run: largest difference {worst.name} {worst.max_abs:.3g} {worst.unit} "
-             f"(report: `{compare_dir / 'report.md'}`).", "",
+             f"(report: `{compare_dir / 'report.md'}`); before the crash (the two flights' own spread) "
+             f"{before.name} {before.max_abs:.3g} {before.unit}, from it on {after.name} {after.max_abs:.3g} "
+             f"{after.unit}.", "",
              "## Figures", "", *[f"- `{p}`" for p in figures], ""]  # fmt: skip
     (out / "summary.md").write_text("\n".join(lines), encoding="utf-8")
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
     echo(f"  standby {took}; {lost} sample(s) without a command; crash vs uninterrupted: largest difference "
-         f"{worst.name} = {worst.max_abs:.3g} {worst.unit}")  # fmt: skip
+         f"{worst.name} = {worst.max_abs:.3g} {worst.unit} (before the crash {before.max_abs:.3g} {before.unit}, "
+         f"from it on {after.name} = {after.max_abs:.3g} {after.unit})")  # fmt: skip
     echo(f"summary: {out / 'summary.json'}")
     if takeover is None or not stable:
         echo(f"afti-fcs: warning: the standby {took} and the crash run was {'stable' if stable else 'NOT stable'}")
@@ -664,8 +672,7 @@ def run_detect_demo(out: Path, *, realtime: bool = False, surface_sensors: bool 
     if not realtime:
         reference = batch_reference(params, out / "batch_reference.mcap", controller["integrator_policy"])
         batch = load_run(reference, label="batch reference, detector")
-        worst = max(comparison.differences(runs["detector"], batch),
-                    key=lambda d: d.max_abs if np.isfinite(d.max_abs) else 0)  # fmt: skip
+        worst = comparison.largest(comparison.differences(runs["detector"], batch))
         summary["ros_vs_batch_max_difference"] = {"name": worst.name, "value": worst.max_abs, "unit": worst.unit}
         lines += ["", f"ROS lockstep (detector) vs batch with the same detector and seed: largest difference "
                       f"{worst.name} {worst.max_abs:.3g} {worst.unit}."]  # fmt: skip

@@ -24,8 +24,8 @@ one has not come ``takeover_after_s`` after the standby computed that sample,
 it sends its own, announces its gains, reports a ``takeover`` event, and from
 then on commands the surfaces itself (for good: a primary that comes back
 would send the same commands, computed from the same inputs). Until it has
-heard anything of the primary (its start-up gains or a command), as when it
-was started into a running graph, it takes over no earlier than
+heard a command of the primary, as when it was started into a running graph
+or at the run's first samples, it takes over no earlier than
 ``unheard_primary_grace_s`` after its own first sample.
 """
 
@@ -521,8 +521,6 @@ class ControllerNode(AftiNode):
         """Standby: the primary's gain set came: the primary has discovered this standby's command reader too."""
         if self.active:
             return  # its own, announced at its takeover
-        if not self.heard_primary:
-            self._say_heard_late("its gain set")
         self.primary_gains_heard = True
 
     def _on_primary_command(self, msg: JointState) -> None:
@@ -530,7 +528,7 @@ class ControllerNode(AftiNode):
         if self.active:
             return
         if not self.heard_primary:
-            self._say_heard_late("its command")
+            self._say_heard_late()
         self.primary_stamp = max(self.primary_stamp, stamp_ns(msg.header.stamp))
         if self._held is not None and self._held[0] <= self.primary_stamp:
             self._held = None
@@ -538,14 +536,22 @@ class ControllerNode(AftiNode):
 
     @property
     def heard_primary(self) -> bool:
-        """Standby: whether anything of the primary came (its start-up gains or a command): it gets its commands."""
-        return self.primary_gains_heard or self.primary_stamp >= 0
+        """Standby: whether a command of the primary came: its silence from then on says it is gone.
 
-    def _say_heard_late(self, what: str) -> None:
-        """Standby: the primary first heard after this standby's first sample (it was started into a running graph)."""
+        Its start-up gains are not enough: they prove the primary's command writer is paired with this
+        standby's reader, but the first command on that path can still come late (cold: a standby
+        started just before t = 0 took over at the 0.02 s sample, the primary's command for 0.00 s
+        sent 16 ms after its stamp and not there 14 ms later).
+        """
+        return self.primary_stamp >= 0
+
+    def _say_heard_late(self) -> None:
+        """Standby: the primary's first command heard after this standby's first sample."""
         if self._first_held_wall is not None:
             late_s = time.monotonic() - self._first_held_wall
-            self.get_logger().info(f"heard the primary ({what}) {late_s:.3f} s after this standby's first sample")
+            self.get_logger().info(
+                f"heard the primary's first command {late_s:.3f} s after this standby's first sample"
+            )
 
     def _within_unheard_grace(self) -> bool:
         """Standby: nothing of the primary heard yet, and its first sample less than the grace ago."""
@@ -556,8 +562,8 @@ class ControllerNode(AftiNode):
         if not self._grace_said:
             self._grace_said = True
             self.get_logger().warning(
-                "nothing heard of the primary yet (started into a running graph?): no takeover before "
-                f"{self.unheard_primary_grace_s} s after this standby's first sample, or before the primary is heard"
+                "no command of the primary heard yet (started into a running graph?): no takeover before "
+                f"{self.unheard_primary_grace_s} s after this standby's first sample, or before one is heard"
             )
         return True
 
@@ -572,8 +578,8 @@ class ControllerNode(AftiNode):
             return
         if self._within_unheard_grace():
             # Started into a running graph, the standby gets the primary's commands only once the primary's
-            # process has discovered it (Fast DDS: up to a participant announcement period, 3 s, later);
-            # silence until then is no proof the primary is gone.
+            # process has discovered it (Fast DDS: up to a participant announcement period, 3 s, later), and
+            # the first one on a new path can be late; silence until then is no proof the primary is gone.
             self._held = None
             return
         stamp, out, wall = self._held

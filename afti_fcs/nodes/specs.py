@@ -68,9 +68,11 @@ UNHEARD_PRIMARY_GRACE_S = 5.0
 joins a running graph. A new participant announces itself 5 times 100 ms apart, then every 3 s
 (InitialAnnouncementConfig, leaseDuration_announcementperiod: Fast DDS's defaults); a standby that missed
 the first five is heard at the next, 3.5 s after its start at the latest, and 5 s leaves 1.5 s over that.
-Measured here (a standby started into the real-time headline case, 1-2 s into the run): without the grace
-5 of 19 starts took over from a live primary; with it none of 40 took over from an unheard one, and the
-primary was first heard up to 1.49 s after the standby's first sample."""
+Measured here (a standby started into the real-time headline case, 0-2 s into the run): without the grace
+5 of 19 starts took over from a live primary; with it, and the primary's start-up gains counted as heard,
+1 of 94 still took over before any of its commands had come (started just before t = 0: the primary's
+first command came late), hence a command is what counts. The primary was first heard up to 1.49 s after
+the standby's first sample."""
 
 
 def takeover_default_s(mode: str, period_s: float) -> float:
@@ -332,11 +334,11 @@ CONTROLLER = NodeParameters(
                       "lockstep: wall time, well above the primary's reply of about 1 ms)", unit="s", low=1e-3,
                       high=10.0),
         ParameterSpec("unheard_primary_grace_s", P.DOUBLE, UNHEARD_PRIMARY_GRACE_S,
-                      "standby: having heard nothing of the primary (neither its start-up gains nor a command), it "
-                      "takes over no earlier than this long (wall time) after its own first sample. Started into a "
-                      "running graph it gets the primary's commands only once the primary's process has discovered "
-                      "it, and would otherwise take over from a live primary; one the plant awaits has heard the "
-                      "primary before t = 0 (its readiness)", unit="s", low=0.0, high=60.0),
+                      "standby: having heard no command of the primary yet, it takes over no earlier than this "
+                      "long (wall time) after its own first sample. Started into a running graph it gets the "
+                      "primary's commands only once the primary's process has discovered it, and the first one on "
+                      "a new path can be late: it would otherwise take over from a live primary",
+                      unit="s", low=0.0, high=60.0),
         ParameterSpec("crash_at_s", P.DOUBLE, -1.0,
                       "fault trials: the node kills itself (SIGKILL, no clean-up) at the first sample at or after "
                       "this run time; negative: never", unit="s"),

@@ -104,16 +104,20 @@ class Difference:
     samples: int
 
 
-def differences(a: Run, b: Run) -> list[Difference]:
-    """:class:`Difference` of every output, state, surface deflection and rate."""
+def differences(a: Run, b: Run, *, since_s: float = -np.inf, until_s: float = np.inf) -> list[Difference]:
+    """:class:`Difference` of every output, state, surface deflection and rate.
+
+    Over the samples of ``a`` in [``since_s``, ``until_s``) (s of run time; the whole overlap by default).
+    """
     mask, t = _common(a, b)
     if t.size == 0:
         raise AftiError(f"runs {a.label} and {b.label} do not overlap in time")
+    window = (t >= since_s - 1e-9) & (t < until_s - 1e-9)
     tb = b.result.t_s
     out = []
 
     def add(name: str, unit: str, ya: np.ndarray, yb: np.ndarray) -> None:
-        d = ya[mask] - _interp(t, tb, yb)
+        d = (ya[mask] - _interp(t, tb, yb))[window]
         d = d[np.isfinite(d)]
         rms = float(np.sqrt(np.mean(d**2))) if d.size else float("nan")
         mx = float(np.max(np.abs(d))) if d.size else float("nan")
@@ -129,6 +133,11 @@ def differences(a: Run, b: Run) -> list[Difference]:
         add(f"deflection {s.label}", unit, ra.deflection[:, s] * f, rb.deflection[:, s] * f)
         add(f"rate {s.label}", f"{unit}/s", ra.rate[:, s] * f, rb.rate[:, s] * f)
     return out
+
+
+def largest(diffs: list[Difference]) -> Difference:
+    """The difference with the largest max |a - b| (one without samples counts as 0)."""
+    return max(diffs, key=lambda d: d.max_abs if np.isfinite(d.max_abs) else 0.0)
 
 
 @dataclass(frozen=True)

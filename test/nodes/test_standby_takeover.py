@@ -63,7 +63,7 @@ def _spin_until(executor: SingleThreadedExecutor, done, timeout_s: float = 20.0)
 @pytest.fixture(params=[True, False], ids=["rcl_take", "rclpy_subscription"])
 def standby_and_primary(request, tmp_path, domain, monkeypatch):
     """A lockstep standby ControllerNode and a stand-in primary (a node named controller_node), matched, and
-    its start-up gain set heard (as a real primary's, before the first sample)."""
+    one of its commands heard (sample 0's: from then on the primary's silence says it is gone)."""
     monkeypatch.setattr(base, "sender_identity_available", lambda: request.param)
     with _standby(tmp_path, domain) as (standby, theirs, executor):
         primary = Node(topics.CONTROLLER_NODE, context=theirs)
@@ -83,10 +83,17 @@ def standby_and_primary(request, tmp_path, domain, monkeypatch):
 
         _spin_until(executor, lambda: matched() and named())
         assert named(), "the standby never saw the stand-in primary"
-        gains = primary.create_publisher(DiagnosticArray, topics.GAINS.name, topics.GAINS.qos)
-        gains.publish(standby.gain_set(0, "start-up").to_msg())
+        command.publish(joint_state(0, SURFACE_NAMES, [0.0] * len(SURFACE_NAMES)))
         _spin_until(executor, lambda: standby.heard_primary)
-        assert standby.heard_primary
+        assert standby.heard_primary and standby.primary_stamp == 0
+        own = SingleThreadedExecutor(context=theirs)  # the stand-in's own reader takes it too: out of the way
+        own.add_node(primary)
+        deadline = time.monotonic() + 10.0
+        while not heard and time.monotonic() < deadline:
+            own.spin_once(timeout_sec=0.05)
+        own.shutdown()
+        assert heard == [0]
+        heard.clear()
         assert isinstance(standby.primary_commands, SenderIdentifiedSubscription) is request.param
         yield standby, primary, command, heard
         primary.destroy_node()
@@ -180,9 +187,10 @@ def test_a_silent_primary_is_taken_over_from(standby_and_primary):
 
 def test_a_standby_that_heard_nothing_of_the_primary_takes_over_only_after_its_grace(tmp_path, domain):
     """Started into a running graph, a standby gets the primary's commands only once the primary's process
-    has discovered it; until then silence is no proof the primary is gone. With nothing of the primary heard
-    (here: there is none) it holds off for ``unheard_primary_grace_s`` after its first sample, then takes over.
-    Without the grace, 5 of 19 standbys started into the real-time headline case took over from a live primary.
+    has discovered it, and the first one on a new path can be late; until then silence is no proof the
+    primary is gone. With no command of the primary heard (here: there is no primary) it holds off for
+    ``unheard_primary_grace_s`` after its first sample, then takes over. Without the grace, 5 of 19 standbys
+    started into the real-time headline case took over from a live primary.
     """
     grace_s = 1.0
     with _standby(tmp_path, domain, unheard_primary_grace_s=str(grace_s)) as (standby, _, executor):

@@ -83,3 +83,19 @@ def test_figures_put_commands_events_and_limits_in_the_legend(tmp_path, monkeypa
     assert {"Table 3-1 limit", f"failure ({label})", f"gain swap ({label})"} <= set(surfaces)
     thrust = next(ax for ax in made[1].axes if ax.get_title().startswith("thrust"))
     assert thrust.get_ylabel() == "dT" and "deflection" not in thrust.get_title()
+
+
+def test_a_failure_at_1_s_changes_nothing_before_it_and_the_surfaces_after_it(runs, tmp_path):
+    """The window of :func:`comparison.differences`: causality. The healthy run and the same run with the
+    right tail floating from 1 s are identical before 1 s, and differ from then on."""
+    healthy, _f, _r = runs
+    path, _ = batch_recording(tmp_path, "healthy", failure_time_s=1.0)
+    failed_at_1 = load_run(path)
+    before = comparison.differences(failed_at_1, healthy, until_s=1.0)
+    after = comparison.differences(failed_at_1, healthy, since_s=1.0)
+    n_before = int(np.sum(healthy.result.t_s < 1.0 - 1e-9))
+    assert all(d.samples == n_before for d in before if d.samples)
+    assert comparison.largest(before).max_abs == 0.0
+    # The left tail takes over the floating right tail's work (Ch. V): degrees, not round-off.
+    left_tail = next(d for d in after if d.name == "deflection left_tail")
+    assert left_tail.samples == healthy.result.t_s.size - n_before and left_tail.max_abs > 1.0, left_tail
