@@ -55,9 +55,9 @@ SUBSCRIBERS: dict[str, tuple[str, ...]] = {
 }
 """Who reads each topic, the recorder aside (it reads every one); a topic not listed only the recorder reads."""
 
-STANDBY_READS: tuple[str, ...] = (topics.ACTUATOR_COMMAND.name, topics.GAINS.name)
-"""What controller_node reads only as ``controller_standby`` (the primary's command and gains): named in its box,
-no edge."""
+CONTROLLER_READS_OWN: tuple[str, ...] = (topics.ACTUATOR_COMMAND.name, topics.GAINS.name)
+"""What controller_node reads of its own topics (as ``controller_standby`` the primary's command and gains, as the
+primary a standby's takeover gains): named in its box, no edge."""
 
 
 CRITICAL_PATH: tuple[tuple[str, str, str], ...] = (

@@ -23,7 +23,8 @@ but sends nothing while the primary's command for each sample arrives. When
 one has not come ``takeover_after_s`` after the standby computed that sample,
 it sends its own, announces its gains, reports a ``takeover`` event, and from
 then on commands the surfaces itself (for good: a primary that comes back
-would send the same commands, computed from the same inputs). Until it has
+would send the same commands, computed from the same inputs). A primary that
+is alive hears that takeover gain set and stops commanding. Until it has
 heard a command of the primary, as when it was started into a running graph
 or at the run's first samples, it takes over no earlier than
 ``unheard_primary_grace_s`` after its own first sample.
@@ -204,6 +205,10 @@ class ControllerNode(AftiNode):
             self.primary_gains = self.subscribe(topics.GAINS, self._on_primary_gains)
             self.takeover_timer = self.create_wall_timer(self.takeover_after_s, self._take_over_if_silent)
             self.takeover_timer.cancel()
+        else:
+            # A standby that took over from this primary while it lived (an answer over takeover_after_s late)
+            # commands from then on: the primary hears its takeover gain set and stops, or both command.
+            self.standby_gains = self.subscribe(topics.GAINS, self._on_standby_gains)
         self.ready_pub = self.create_publisher(DiagnosticArray, topics.READY.relative, topics.READY.qos)
         self.ready_timer = self.create_wall_timer(0.02, self._announce_ready_when_matched)
         if self.mode is Mode.REALTIME:
@@ -485,7 +490,7 @@ class ControllerNode(AftiNode):
             out = self.law.complete()
         if sent is not None:
             self._send_rest(stamp, out, wall, *sent)
-        elif stamp > self.primary_stamp:  # the primary has not answered it yet: wait for it
+        elif self.standby and stamp > self.primary_stamp:  # the primary has not answered it yet: wait for it
             if self._first_held_wall is None:
                 self._first_held_wall = time.monotonic()
             self._held = (stamp, out, wall)
@@ -533,6 +538,25 @@ class ControllerNode(AftiNode):
         if self._held is not None and self._held[0] <= self.primary_stamp:
             self._held = None
             self.takeover_timer.cancel()
+
+    def _on_standby_gains(self, msg: DiagnosticArray) -> None:
+        """Primary: a gain set the standby announced at its takeover: it commands the surfaces, this node stops."""
+        if not self.active:
+            return
+        try:
+            takeover = next((g for g in GainSet.from_msg(msg) if g.reason == "takeover"), None)
+        except MessageError as exc:
+            self.get_logger().warning(f"rejected: {exc}", throttle_duration_sec=1.0)
+            return
+        if takeover is None:
+            return  # its own announcements come back here too
+        self.active = False
+        stamp = takeover.effective_stamp_ns
+        t_s = self.run_time_s(stamp) if self.run_start_ns is not None else float("nan")
+        self.get_logger().error(
+            f"the standby took over at sample t = {t_s:.3f} s: this controller no longer commands the surfaces"
+        )
+        self.publish_event(EventKind.STOOD_DOWN, stamp, level=DiagnosticStatus.WARN, sample_s=t_s)
 
     @property
     def heard_primary(self) -> bool:

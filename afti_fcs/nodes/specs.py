@@ -327,7 +327,8 @@ CONTROLLER = NodeParameters(
         ParameterSpec("role", P.STRING, "primary",
                       "primary (commands the surfaces) or standby (a hot standby, run as controller_standby: computes "
                       "every sample from the same inputs, silent while the primary's command for each sample arrives, "
-                      "and takes over for good when one does not within takeover_after_s)", choices=CONTROLLER_ROLES),
+                      "and takes over for good when one does not within takeover_after_s; a primary that hears the "
+                      "takeover stops commanding)", choices=CONTROLLER_ROLES),
         ParameterSpec("takeover_after_s", P.DOUBLE, Derived("T / 2 in real time; 1.0 in lockstep"),
                       "standby: how long after it computed a sample it waits for the primary's command of that "
                       "sample before it sends its own (real time: run time, so the command still acts by t_k + T; "

@@ -45,6 +45,7 @@ class EventKind(str, Enum):
     INPUT_REJECTED = "input_rejected"
     INTRUDER = "intruder"
     TAKEOVER = "takeover"
+    STOOD_DOWN = "stood_down"
     DEPARTED = "departed"
     RUN_COMPLETE = "run_complete"
 

@@ -93,7 +93,7 @@ def test_the_subscriptions_drawn_are_the_node_modules(node):
     subscribed, _ = _wiring(node)
     drawn = {name for name, readers in diagram.SUBSCRIBERS.items() if node in readers}
     if node == topics.CONTROLLER_NODE:
-        drawn |= set(diagram.STANDBY_READS)
+        drawn |= set(diagram.CONTROLLER_READS_OWN)
     assert subscribed == drawn
 
 

@@ -30,28 +30,35 @@ T_NS = 20_000_000
 
 
 @contextmanager
-def _standby(
-    tmp_path, domain, **overrides: str
+def _controller(
+    tmp_path, domain, *, standby: bool = True, **overrides: str
 ) -> Iterator[tuple[ControllerNode, rclpy.Context, SingleThreadedExecutor]]:
-    """A lockstep standby ControllerNode spun by the executor yielded, and a context for a stand-in primary."""
-    spec = NodeSpec(topics.CONTROLLER_NODE, PARAMS / "demo" / "g_command_failure_lockstep.yaml",
-                    {"role": "standby", **overrides}, name=topics.CONTROLLER_STANDBY)  # fmt: skip
+    """A lockstep ControllerNode (the standby, else the primary) spun by the executor yielded, and a context
+    for a stand-in of the other."""
+    if standby:
+        spec = NodeSpec(topics.CONTROLLER_NODE, PARAMS / "demo" / "g_command_failure_lockstep.yaml",
+                        {"role": "standby", **overrides}, name=topics.CONTROLLER_STANDBY)  # fmt: skip
+    else:
+        spec = NodeSpec(topics.CONTROLLER_NODE, PARAMS / "demo" / "g_command_failure_lockstep.yaml", overrides)
     argv = spec.argv(spec.renamed_params(tmp_path))
     rclpy.init(args=argv[argv.index("--ros-args") :], domain_id=domain)
-    theirs = rclpy.Context()  # the remap renames every node of a context: the primary gets its own
+    theirs = rclpy.Context()  # the remap renames every node of a context: the other gets its own
     rclpy.init(context=theirs, domain_id=domain)
     try:
-        standby = ControllerNode()
+        node = ControllerNode()
         executor = SingleThreadedExecutor()
-        executor.add_node(standby)
-        yield standby, theirs, executor
+        executor.add_node(node)
+        yield node, theirs, executor
         executor.shutdown()
-        for waitable in list(standby.waitables):
+        for waitable in list(node.waitables):
             waitable.destroy()
-        standby.destroy_node()
+        node.destroy_node()
     finally:
         rclpy.try_shutdown(context=theirs)
         rclpy.try_shutdown()
+
+
+_standby = _controller
 
 
 def _spin_until(executor: SingleThreadedExecutor, done, timeout_s: float = 20.0) -> None:
@@ -205,3 +212,43 @@ def test_a_standby_that_heard_nothing_of_the_primary_takes_over_only_after_its_g
         assert standby._held is not None  # noqa: SLF001
         standby._take_over_if_silent()  # noqa: SLF001 -- past the grace: the primary is taken for gone
         assert standby.active and standby._held is None  # noqa: SLF001
+
+
+def test_a_primary_stops_commanding_once_the_standby_announced_its_takeover(tmp_path, domain):
+    """A standby takes over when one answer of a live primary comes over ``takeover_after_s`` late (3 of 94
+    standbys started into the real-time headline case did); the primary then goes on commanding too unless
+    it hears the standby's takeover gain set and stops. Its own announcements (start-up) do not stop it."""
+    with _controller(tmp_path, domain, standby=False) as (primary, theirs, executor):
+        standby = Node(topics.CONTROLLER_STANDBY, context=theirs)
+        gains = standby.create_publisher(DiagnosticArray, topics.GAINS.name, topics.GAINS.qos)
+        commands: list[int] = []
+        standby.create_subscription(
+            JointState, topics.ACTUATOR_COMMAND.name, lambda m: commands.append(stamp_ns(m.header.stamp)),
+            topics.ACTUATOR_COMMAND.qos,
+        )  # fmt: skip
+        listen = SingleThreadedExecutor(context=theirs)
+        listen.add_node(standby)
+
+        def sample(stamp: int) -> None:
+            primary._sample(stamp, stamp * 1e-9, np.zeros(6), np.zeros(6), np.zeros(8))  # noqa: SLF001
+
+        def heard(stamp: int, timeout_s: float = 10.0) -> bool:
+            deadline = time.monotonic() + timeout_s
+            while stamp not in commands and time.monotonic() < deadline:
+                listen.spin_once(timeout_sec=0.05)
+            return stamp in commands
+
+        _spin_until(
+            executor, lambda: primary.command_pub.get_subscription_count() >= 1 and gains.get_subscription_count() >= 1
+        )
+        gains.publish(primary.gain_set(0, "start-up").to_msg())  # not a takeover
+        _spin_until(executor, lambda: False, timeout_s=0.3)
+        sample(T_NS)
+        assert primary.active and heard(T_NS)
+        gains.publish(primary.gain_set(2 * T_NS, "takeover").to_msg())
+        _spin_until(executor, lambda: not primary.active)
+        assert not primary.active
+        sample(3 * T_NS)
+        assert not heard(3 * T_NS, timeout_s=0.5)  # silent: the standby commands now
+        listen.shutdown()
+        standby.destroy_node()
