@@ -57,7 +57,7 @@ SUBSCRIBERS: dict[str, tuple[str, ...]] = {
 
 CONTROLLER_READS_OWN: tuple[str, ...] = (topics.ACTUATOR_COMMAND.name, topics.GAINS.name)
 """What controller_node reads of its own topics (as ``controller_standby`` the primary's command and gains, as the
-primary a standby's takeover gains): named in its box, no edge."""
+primary a standby's takeover gains): not drawn, a box has no edge to itself."""
 
 
 CRITICAL_PATH: tuple[tuple[str, str, str], ...] = (

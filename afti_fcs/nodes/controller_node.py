@@ -121,6 +121,7 @@ class ControllerNode(AftiNode):
         self.crash_at_s = self.parameter("crash_at_s")
         self._held: tuple[int, object, float] | None = None  # standby: (stamp, law output, compute start)
         self.primary_stamp = -1  # standby: the latest sample the primary answered (ns)
+        self.last_sent_stamp = -1  # the latest sample this node commanded (ns)
         self.unheard_primary_grace_s = self.parameter("unheard_primary_grace_s")
         self._first_held_wall: float | None = None  # standby: when it first held a sample (time.monotonic, s)
         self._grace_said = False
@@ -503,6 +504,7 @@ class ControllerNode(AftiNode):
         """
         self.command_pub.publish(self.command_cdr.encode(stamp, command))
         done = time.perf_counter()
+        self.last_sent_stamp = stamp
         latency = (self.now_ns() - stamp) * 1e-9 if self.mode is Mode.REALTIME else done - self._received_wall
         return done, latency
 
@@ -540,23 +542,31 @@ class ControllerNode(AftiNode):
             self.takeover_timer.cancel()
 
     def _on_standby_gains(self, msg: DiagnosticArray) -> None:
-        """Primary: a gain set the standby announced at its takeover: it commands the surfaces, this node stops."""
-        if not self.active:
+        """Primary: a gain set the standby announced at its takeover: it commands the surfaces, this node stops.
+
+        The history is latched: a takeover stamped before this run's start is an earlier run's (real time;
+        lockstep runs all start at 0 and cannot be told apart), and before the start none can be this run's.
+        """
+        if not self.active or self.run_start_ns is None:
             return
         try:
             takeover = next((g for g in GainSet.from_msg(msg) if g.reason == "takeover"), None)
         except MessageError as exc:
             self.get_logger().warning(f"rejected: {exc}", throttle_duration_sec=1.0)
             return
-        if takeover is None:
+        if takeover is None or takeover.effective_stamp_ns < self.run_start_ns:
             return  # its own announcements come back here too
         self.active = False
         stamp = takeover.effective_stamp_ns
-        t_s = self.run_time_s(stamp) if self.run_start_ns is not None else float("nan")
-        self.get_logger().error(
-            f"the standby took over at sample t = {t_s:.3f} s: this controller no longer commands the surfaces"
+        t_s = self.run_time_s(stamp)
+        last = "none" if self.last_sent_stamp < 0 else f"{self.run_time_s(self.last_sent_stamp):.3f}"
+        self.get_logger().warning(
+            f"the standby took over at sample t = {t_s:.3f} s (this controller's last command: {last} s): "
+            "this controller no longer commands the surfaces"
         )
-        self.publish_event(EventKind.STOOD_DOWN, stamp, level=DiagnosticStatus.WARN, sample_s=t_s)
+        self.publish_event(
+            EventKind.STOOD_DOWN, stamp, level=DiagnosticStatus.WARN, sample_s=t_s, last_command_sample_s=last
+        )
 
     @property
     def heard_primary(self) -> bool:
@@ -570,26 +580,18 @@ class ControllerNode(AftiNode):
         return self.primary_stamp >= 0
 
     def _say_heard_late(self) -> None:
-        """Standby: the primary's first command heard after this standby's first sample."""
-        if self._first_held_wall is not None:
+        """Standby: the primary's first command heard, after the grace held off a takeover."""
+        if self._grace_said and self._first_held_wall is not None:
             late_s = time.monotonic() - self._first_held_wall
             self.get_logger().info(
                 f"heard the primary's first command {late_s:.3f} s after this standby's first sample"
             )
 
     def _within_unheard_grace(self) -> bool:
-        """Standby: nothing of the primary heard yet, and its first sample less than the grace ago."""
+        """Standby: no command of the primary heard yet, and its first sample less than the grace ago."""
         if self.heard_primary or self._first_held_wall is None:
             return False
-        if time.monotonic() - self._first_held_wall >= self.unheard_primary_grace_s:
-            return False
-        if not self._grace_said:
-            self._grace_said = True
-            self.get_logger().warning(
-                "no command of the primary heard yet (started into a running graph?): no takeover before "
-                f"{self.unheard_primary_grace_s} s after this standby's first sample, or before one is heard"
-            )
-        return True
+        return time.monotonic() - self._first_held_wall < self.unheard_primary_grace_s
 
     def _take_over_if_silent(self) -> None:
         """Standby: the primary did not answer the held sample in time: command the surfaces from now on."""
@@ -604,6 +606,12 @@ class ControllerNode(AftiNode):
             # Started into a running graph, the standby gets the primary's commands only once the primary's
             # process has discovered it (Fast DDS: up to a participant announcement period, 3 s, later), and
             # the first one on a new path can be late; silence until then is no proof the primary is gone.
+            if not self._grace_said:
+                self._grace_said = True
+                self.get_logger().warning(
+                    "no command of the primary heard yet (started into a running graph?): no takeover until one "
+                    f"is heard or {self.unheard_primary_grace_s} s after this standby's first sample"
+                )
             self._held = None
             return
         stamp, out, wall = self._held

@@ -338,7 +338,7 @@ CONTROLLER = NodeParameters(
                       "standby: having heard no command of the primary yet, it takes over no earlier than this "
                       "long (wall time) after its own first sample. Started into a running graph it gets the "
                       "primary's commands only once the primary's process has discovered it, and the first one on "
-                      "a new path can be late: it would otherwise take over from a live primary",
+                      "a new path can be late: it would otherwise take over from a live primary. 0: no grace",
                       unit="s", low=0.0, high=60.0),
         ParameterSpec("crash_at_s", P.DOUBLE, -1.0,
                       "fault trials: the node kills itself (SIGKILL, no clean-up) at the first sample at or after "

@@ -113,6 +113,8 @@ def differences(a: Run, b: Run, *, since_s: float = -np.inf, until_s: float = np
     if t.size == 0:
         raise AftiError(f"runs {a.label} and {b.label} do not overlap in time")
     window = (t >= since_s - 1e-9) & (t < until_s - 1e-9)
+    if not window.any():
+        raise AftiError(f"runs {a.label} and {b.label} have no common sample in [{since_s}, {until_s}) s")
     tb = b.result.t_s
     out = []
 

@@ -22,6 +22,7 @@ from afti_fcs.nodes import base
 from afti_fcs.nodes.controller_node import ControllerNode
 from afti_fcs.wire import topics
 from afti_fcs.wire.messages import joint_state, stamp_ns
+from afti_fcs.wire.records import EventKind, RunEvent
 from afti_fcs.wire.sender_identified import SenderIdentifiedSubscription
 
 pytestmark = pytest.mark.graph
@@ -58,9 +59,6 @@ def _controller(
         rclpy.try_shutdown()
 
 
-_standby = _controller
-
-
 def _spin_until(executor: SingleThreadedExecutor, done, timeout_s: float = 20.0) -> None:
     deadline = time.monotonic() + timeout_s
     while not done() and time.monotonic() < deadline:
@@ -72,7 +70,7 @@ def standby_and_primary(request, tmp_path, domain, monkeypatch):
     """A lockstep standby ControllerNode and a stand-in primary (a node named controller_node), matched, and
     one of its commands heard (sample 0's: from then on the primary's silence says it is gone)."""
     monkeypatch.setattr(base, "sender_identity_available", lambda: request.param)
-    with _standby(tmp_path, domain) as (standby, theirs, executor):
+    with _controller(tmp_path, domain) as (standby, theirs, executor):
         primary = Node(topics.CONTROLLER_NODE, context=theirs)
         command = primary.create_publisher(JointState, topics.ACTUATOR_COMMAND.name, topics.ACTUATOR_COMMAND.qos)
         heard: list[int] = []
@@ -113,7 +111,7 @@ def test_the_standby_is_ready_only_once_the_primary_s_command_is_matched(tmp_pat
     writer: in CI it heard no primary sample at all, and only the run's stall at the kill made it take over
     at the right sample. Its own command publisher is matched to that reader from the start.
     """
-    with _standby(tmp_path, domain) as (standby, theirs, executor):
+    with _controller(tmp_path, domain) as (standby, theirs, executor):
         _spin_until(executor, lambda: False, timeout_s=0.5)
         assert standby.primary_commands.get_publisher_count() == 1  # its own
         assert topics.ACTUATOR_COMMAND.name in standby._unmatched_inputs()  # noqa: SLF001
@@ -131,7 +129,7 @@ def test_the_standby_is_ready_only_once_it_heard_the_primarys_start_up_gains(tmp
     real time a standby deaf at t = 0 takes over at the first sample. The primary's latched start-up
     gain set, heard on a reader the standby made after its command reader, says the primary has.
     """
-    with _standby(tmp_path, domain) as (standby, theirs, executor):
+    with _controller(tmp_path, domain) as (standby, theirs, executor):
         primary = Node(topics.CONTROLLER_NODE, context=theirs)
         command = primary.create_publisher(JointState, topics.ACTUATOR_COMMAND.name, topics.ACTUATOR_COMMAND.qos)
         _spin_until(executor, lambda: topics.ACTUATOR_COMMAND.name not in standby._unmatched_inputs())  # noqa: SLF001
@@ -195,13 +193,18 @@ def test_a_silent_primary_is_taken_over_from(standby_and_primary):
 def test_a_standby_that_heard_nothing_of_the_primary_takes_over_only_after_its_grace(tmp_path, domain):
     """Started into a running graph, a standby gets the primary's commands only once the primary's process
     has discovered it, and the first one on a new path can be late; until then silence is no proof the
-    primary is gone. With no command of the primary heard (here: there is no primary) it holds off for
-    ``unheard_primary_grace_s`` after its first sample, then takes over. Without the grace, 5 of 19 standbys
+    primary is gone, and neither are its start-up gains. With no command of the primary heard it holds
+    off for ``unheard_primary_grace_s`` after its first sample, then takes over. Without the grace, 5 of 19 standbys
     started into the real-time headline case took over from a live primary.
     """
     grace_s = 1.0
-    with _standby(tmp_path, domain, unheard_primary_grace_s=str(grace_s)) as (standby, _, executor):
-        assert not standby.heard_primary
+    with _controller(tmp_path, domain, unheard_primary_grace_s=str(grace_s)) as (standby, theirs, executor):
+        # A primary whose start-up gains came but none of its commands: the gains do not count as heard.
+        primary = Node(topics.CONTROLLER_NODE, context=theirs)
+        gains = primary.create_publisher(DiagnosticArray, topics.GAINS.name, topics.GAINS.qos)
+        gains.publish(standby.gain_set(0, "start-up").to_msg())
+        _spin_until(executor, lambda: standby.primary_gains_heard)
+        assert standby.primary_gains_heard and not standby.heard_primary
         stamp = 3 * T_NS
         standby._sample(stamp, stamp * 1e-9, np.zeros(6), np.zeros(6), np.zeros(8))  # noqa: SLF001
         standby._take_over_if_silent()  # noqa: SLF001 -- its deadline, well within the grace
@@ -212,6 +215,7 @@ def test_a_standby_that_heard_nothing_of_the_primary_takes_over_only_after_its_g
         assert standby._held is not None  # noqa: SLF001
         standby._take_over_if_silent()  # noqa: SLF001 -- past the grace: the primary is taken for gone
         assert standby.active and standby._held is None  # noqa: SLF001
+        primary.destroy_node()
 
 
 def test_a_primary_stops_commanding_once_the_standby_announced_its_takeover(tmp_path, domain):
@@ -226,6 +230,10 @@ def test_a_primary_stops_commanding_once_the_standby_announced_its_takeover(tmp_
             JointState, topics.ACTUATOR_COMMAND.name, lambda m: commands.append(stamp_ns(m.header.stamp)),
             topics.ACTUATOR_COMMAND.qos,
         )  # fmt: skip
+        events: list[RunEvent] = []
+        standby.create_subscription(
+            DiagnosticArray, topics.EVENTS.name, lambda m: events.extend(RunEvent.from_msg(m)), topics.EVENTS.qos
+        )
         listen = SingleThreadedExecutor(context=theirs)
         listen.add_node(standby)
 
@@ -250,5 +258,10 @@ def test_a_primary_stops_commanding_once_the_standby_announced_its_takeover(tmp_
         assert not primary.active
         sample(3 * T_NS)
         assert not heard(3 * T_NS, timeout_s=0.5)  # silent: the standby commands now
+        # It stood down at the takeover, not at the start-up set before it (stamped 0)
+        (stood_down,) = [e for e in events if e.kind == EventKind.STOOD_DOWN]
+        assert stood_down.node == topics.CONTROLLER_NODE
+        assert float(stood_down.details["sample_s"]) == pytest.approx(0.04, abs=1e-9)
+        assert float(stood_down.details["last_command_sample_s"]) == pytest.approx(0.02, abs=1e-9)
         listen.shutdown()
         standby.destroy_node()

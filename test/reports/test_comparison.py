@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from support.recordings import batch_recording
 
+from afti_fcs.core.errors import AftiError
 from afti_fcs.core.indices import Output, Surface
 from afti_fcs.core.runs import simulate_case
 from afti_fcs.recording.runs import load_run
@@ -98,4 +99,7 @@ def test_a_failure_at_1_s_changes_nothing_before_it_and_the_surfaces_after_it(ru
     assert comparison.largest(before).max_abs == 0.0
     # The left tail takes over the floating right tail's work (Ch. V): degrees, not round-off.
     left_tail = next(d for d in after if d.name == "deflection left_tail")
-    assert left_tail.samples == healthy.result.t_s.size - n_before and left_tail.max_abs > 1.0, left_tail
+    n_after = int(np.sum((failed_at_1.result.t_s >= 1.0 - 1e-9) & (failed_at_1.result.t_s <= healthy.result.t_s[-1])))
+    assert left_tail.samples == n_after and left_tail.max_abs > 1.0, left_tail
+    with pytest.raises(AftiError, match="no common sample"):
+        comparison.differences(failed_at_1, healthy, since_s=100.0)
