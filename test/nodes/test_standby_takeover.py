@@ -65,19 +65,25 @@ def _spin_until(executor: SingleThreadedExecutor, done, timeout_s: float = 20.0)
         executor.spin_once(timeout_sec=0.05)
 
 
+def _stand_in(name: str, context: rclpy.Context) -> tuple[Node, list[int]]:
+    """A node named ``name`` (the other controller) and the stamps of the commands it hears, as they come."""
+    node = Node(name, context=context)
+    heard: list[int] = []
+    node.create_subscription(
+        JointState, topics.ACTUATOR_COMMAND.name, lambda m: heard.append(stamp_ns(m.header.stamp)),
+        topics.ACTUATOR_COMMAND.qos,
+    )  # fmt: skip
+    return node, heard
+
+
 @pytest.fixture(params=[True, False], ids=["rcl_take", "rclpy_subscription"])
 def standby_and_primary(request, tmp_path, domain, monkeypatch):
     """A lockstep standby ControllerNode and a stand-in primary (a node named controller_node), matched, and
     one of its commands heard (sample 0's: from then on the primary's silence says it is gone)."""
     monkeypatch.setattr(base, "sender_identity_available", lambda: request.param)
     with _controller(tmp_path, domain) as (standby, theirs, executor):
-        primary = Node(topics.CONTROLLER_NODE, context=theirs)
+        primary, heard = _stand_in(topics.CONTROLLER_NODE, theirs)
         command = primary.create_publisher(JointState, topics.ACTUATOR_COMMAND.name, topics.ACTUATOR_COMMAND.qos)
-        heard: list[int] = []
-        primary.create_subscription(
-            JointState, topics.ACTUATOR_COMMAND.name, lambda m: heard.append(stamp_ns(m.header.stamp)),
-            topics.ACTUATOR_COMMAND.qos,
-        )  # fmt: skip
 
         def named() -> bool:  # the standby's sender check must know the primary's writer by name
             writers = standby.get_publishers_info_by_topic(topics.ACTUATOR_COMMAND.name)
@@ -219,17 +225,12 @@ def test_a_standby_that_heard_nothing_of_the_primary_takes_over_only_after_its_g
 
 
 def test_a_primary_stops_commanding_once_the_standby_announced_its_takeover(tmp_path, domain):
-    """A standby takes over when one answer of a live primary comes over ``takeover_after_s`` late (3 of 94
-    standbys started into the real-time headline case did); the primary then goes on commanding too unless
-    it hears the standby's takeover gain set and stops. Its own announcements (start-up) do not stop it."""
+    """A standby takes over when one answer of a live primary comes over ``takeover_after_s`` late (3 of 118
+    standbys started into the real-time headline case did); the primary would go on commanding too, but it
+    hears the standby's takeover gain set and stops. A start-up gain set does not stop it."""
     with _controller(tmp_path, domain, standby=False) as (primary, theirs, executor):
-        standby = Node(topics.CONTROLLER_STANDBY, context=theirs)
+        standby, commands = _stand_in(topics.CONTROLLER_STANDBY, theirs)
         gains = standby.create_publisher(DiagnosticArray, topics.GAINS.name, topics.GAINS.qos)
-        commands: list[int] = []
-        standby.create_subscription(
-            JointState, topics.ACTUATOR_COMMAND.name, lambda m: commands.append(stamp_ns(m.header.stamp)),
-            topics.ACTUATOR_COMMAND.qos,
-        )  # fmt: skip
         events: list[RunEvent] = []
         standby.create_subscription(
             DiagnosticArray, topics.EVENTS.name, lambda m: events.extend(RunEvent.from_msg(m)), topics.EVENTS.qos
