@@ -531,11 +531,11 @@ def run_crash_demo(out: Path, *, realtime: bool = False, echo=print) -> int:
     # Samples without a recorded command, beyond those the uninterrupted run has (its last sample is never answered).
     missing = [int(np.sum(~np.isfinite(run.result.command[:, 0]))) for run in runs]
     lost = missing[1] - missing[0]
-    worst = comparison.largest(comparison.differences(runs[1], runs[0]))
     # Two real-time flights differ before the crash too (where their overruns fall, the first samples):
     # what the takeover did is the difference from the crash on, beside that spread.
     before = comparison.largest(comparison.differences(runs[1], runs[0], until_s=CRASH_AT_S))
     after = comparison.largest(comparison.differences(runs[1], runs[0], since_s=CRASH_AT_S))
+    worst = comparison.largest([before, after])  # the two windows make the whole run
     stable = not diverged(runs[1])
     summary = {
         "mode": mode,

@@ -581,7 +581,7 @@ class ControllerNode(AftiNode):
 
     def _say_heard_late(self) -> None:
         """Standby: the primary's first command heard, after the grace held off a takeover."""
-        if self._grace_said and self._first_held_wall is not None:
+        if self._grace_said:  # said at a held sample, so _first_held_wall is set
             late_s = time.monotonic() - self._first_held_wall
             self.get_logger().info(
                 f"heard the primary's first command {late_s:.3f} s after this standby's first sample"
