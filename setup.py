@@ -21,6 +21,8 @@ setup(
         ("share/" + package_name + "/config/params/cases", glob("config/params/cases/*.yaml")),
         ("share/" + package_name + "/config/params/demo", glob("config/params/demo/*.yaml")),
         ("share/" + package_name + "/config/sweeps", glob("config/sweeps/*.yaml")),
+        ("share/" + package_name + "/config/fastdds", glob("config/fastdds/*.xml")),
+        ("share/" + package_name + "/config/foxglove", glob("config/foxglove/*.json")),
         ("share/" + package_name + "/launch", glob("launch/*.launch.py")),
     ],
     install_requires=[

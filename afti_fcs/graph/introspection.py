@@ -28,6 +28,7 @@ import numpy as np
 import yaml
 
 from afti_fcs.core.errors import AftiError
+from afti_fcs.wire.dds_profile import use_afti_profile
 
 DISCOVERY_S = 1.0
 """Wall time given discovery before the graph is read (s): a participant announces itself within it here."""
@@ -77,6 +78,7 @@ def graph_session() -> Iterator[tuple[Any, Callable[[float], None]]]:
     from rclpy.signals import SignalHandlerOptions
 
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")  # as the launcher runs the nodes
+    use_afti_profile()  # its ports, opened by the loop's processes, then do not stall them (dds_profile.py)
     context = rclpy.Context()
     rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
     try:

@@ -291,6 +291,11 @@ class NodeGraph:
             if caught:
                 self._stop_all(None, STOP_GRACE_S)
 
+    def join(self, spec: NodeSpec) -> None:
+        """Start one more node into the running graph (a standby started mid-run); stopped with the others."""
+        self.specs.append(spec)
+        self._spawn(spec)
+
     def _spawn(self, spec: NodeSpec) -> None:
         name = spec.node_name
         log = self.log_dir / f"{name}.log"

@@ -27,6 +27,7 @@ import yaml
 from afti_fcs.core.errors import AftiError
 from afti_fcs.recording.reader import Recording, message_class, open_recording
 from afti_fcs.wire import topics
+from afti_fcs.wire.dds_profile import use_afti_profile
 from afti_fcs.wire.startup import check_security
 from afti_fcs.wire.stop_signals import stop_on_signals
 
@@ -178,6 +179,7 @@ def play(
     log(f"playing {len(messages)} messages, {span_s:.2f} s of log time at --rate {rate:g}: "
         f"{span_s / rate:.2f} s{' a pass, looping' if loop else ''}")  # fmt: skip
     with stop_on_signals() as stop:
+        use_afti_profile()  # a player joining a live graph opens ports without a 333 ms stall (dds_profile.py)
         context = rclpy.Context()
         rclpy.init(args=args, context=context, signal_handler_options=SignalHandlerOptions.NO)
         # In the graph's namespace: a recorder there takes the played topics as its own (topics.recorded_producers),

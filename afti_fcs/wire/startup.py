@@ -38,6 +38,7 @@ from rclpy.signals import SignalHandlerOptions
 
 from afti_fcs.core.errors import AftiError
 from afti_fcs.wire.collector import freeze_start_up
+from afti_fcs.wire.dds_profile import use_afti_profile
 from afti_fcs.wire.given_parameters import checked_arguments
 from afti_fcs.wire.parameters import NodeParameters, help_text
 from afti_fcs.wire.stop_signals import STOP_SIGNALS, stop_on_signals
@@ -155,6 +156,7 @@ def run_node(
             signal.pthread_sigmask(signal.SIG_UNBLOCK, STOP_SIGNALS)
             if stop.is_set():
                 return 0
+            use_afti_profile()  # shared-memory ports that open without a 333 ms stall (dds_profile.py)
             try:
                 rclpy.init(args=checked.args, signal_handler_options=SignalHandlerOptions.NO)
             except Exception as exc:  # noqa: BLE001 -- rcl's argument errors (RCLError, UnknownROSArgsError)
