@@ -36,13 +36,12 @@ from afti_fcs.graph.demo import STOP_ORDER, recorded_graph
 from afti_fcs.graph.launcher import NodeSpec
 from afti_fcs.recording.reader import open_recording
 from afti_fcs.wire import topics
-from afti_fcs.wire.dds_profile import PROFILE_ENV
+from afti_fcs.wire.dds_profile import FAST_DDS_DEFAULTS_XML, PROFILE_ENV
 
 PARAMS = config_dir() / "params" / "demo" / "g_command_failure_realtime.yaml"
 ARMS = ("profile", "fast_dds_defaults")
 STALL_S = 0.1
 """A gap between commands this long is a stall: five frames, far beyond the host's scheduling noise (20-26 ms)."""
-EMPTY_PROFILE = '<?xml version="1.0"?><profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"/>\n'
 
 
 def command_gaps_s(mcap: Path) -> np.ndarray:
@@ -57,7 +56,7 @@ def fly_one(arm: str, join_s: float, work: Path) -> np.ndarray:
     graph = recorded_graph(PARAMS, run_dir / "run.mcap", run_dir / "logs")
     if arm == "fast_dds_defaults":
         empty = work / "fast_dds_defaults.xml"
-        empty.write_text(EMPTY_PROFILE, encoding="utf-8")
+        empty.write_text(FAST_DDS_DEFAULTS_XML, encoding="utf-8")
         graph.env[PROFILE_ENV] = str(empty)
     else:
         graph.env.pop(PROFILE_ENV, None)  # each node points Fast DDS at the shipped profile itself

@@ -29,7 +29,12 @@ from afti_fcs.core.data_files import config_dir
 
 PROFILE_ENV = "FASTRTPS_DEFAULT_PROFILES_FILE"
 """The variable Fast DDS 2.x reads its default XML profiles file from."""
-OTHER_PROFILE_ENVS = (PROFILE_ENV, "FASTDDS_DEFAULT_PROFILES_FILE")
+PROFILE_ENVS = (PROFILE_ENV, "FASTDDS_DEFAULT_PROFILES_FILE")
+"""Either names the user's own profile, which then wins."""
+FAST_DDS_DEFAULTS_XML = (
+    '<?xml version="1.0"?><profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"/>\n'
+)
+"""A profiles file naming nothing: a process pointed at it runs on Fast DDS's own defaults (to compare against)."""
 FAST_DDS_RMW = "rmw_fastrtps_cpp"
 """The middleware the profile is for (the Jazzy default)."""
 
@@ -42,13 +47,14 @@ def profile_path() -> Path:
 def use_afti_profile(environ: MutableMapping[str, str] | None = None) -> Path | None:
     """Point Fast DDS at the shipped profile unless the user named one; return the profile in force here.
 
-    Returns None when the middleware is not Fast DDS, or when the user's profile is in force
-    (then its path). Call before ``rclpy.init``: Fast DDS reads the variable as it creates the participant.
+    That is the user's profile if one is named, else the shipped one; None when the middleware is not
+    Fast DDS or the shipped file is missing. Call before ``rclpy.init``: Fast DDS reads the variable as it
+    creates the participant.
     """
     env = os.environ if environ is None else environ
     if env.get("RMW_IMPLEMENTATION", FAST_DDS_RMW) != FAST_DDS_RMW:
         return None
-    named = next((env[name] for name in OTHER_PROFILE_ENVS if env.get(name)), None)
+    named = next((env[name] for name in PROFILE_ENVS if env.get(name)), None)
     if named:
         return Path(named)
     path = profile_path()

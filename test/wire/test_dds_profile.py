@@ -16,7 +16,7 @@ import sys
 import pytest
 from support.process import ros_env
 
-from afti_fcs.wire.dds_profile import PROFILE_ENV, profile_path, use_afti_profile
+from afti_fcs.wire.dds_profile import FAST_DDS_DEFAULTS_XML, PROFILE_ENV, profile_path, use_afti_profile
 
 # A participant alone on the test's domain: how often each of its shared-memory listeners woke in 1.5 s.
 _LISTENER_WAKES = """
@@ -65,8 +65,8 @@ def test_the_profile_is_set_unless_the_user_named_one_or_another_middleware():
 @pytest.mark.graph
 def test_fast_dds_takes_the_profile_under_localhost_discovery(domain, tmp_path):
     """rmw_fastrtps appends its own shared-memory transport under LOCALHOST; the profile's must own the ports."""
-    default = tmp_path / "fast_dds_defaults.xml"  # a profile naming nothing: Fast DDS's own defaults
-    default.write_text('<?xml version="1.0"?><profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"/>')
+    default = tmp_path / "fast_dds_defaults.xml"
+    default.write_text(FAST_DDS_DEFAULTS_XML, encoding="utf-8")
     with_profile = _listener_wakes(ros_env(domain))
     without = _listener_wakes(ros_env(domain, **{PROFILE_ENV: str(default)}))
     assert with_profile and without, "no shared-memory listener threads (dds.shm.<port>) found"
